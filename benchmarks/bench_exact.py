@@ -85,11 +85,17 @@ def own_routes():
     """Product-route crossover and steady rolling (run before any peer is imported)."""
     # FFT / direct crossover of the normal solve
     print("\ninfluence product route (normal solve, ms): n  direct  fft  dense")
-    from wrdyn.contact.exact.solver import _setup
-    from wrdyn.contact.exact.normal import polonsky_keer
+    from wrdyn.contact.exact.convolution import FFTPlan
+    from wrdyn.contact.exact.influence import kernels
+    from wrdyn.contact.exact.normal import dense_matrix, polonsky_keer
     for n in (16, 24, 32, 48):
         gap, dx, dy = grid(n)
-        (kzz, *_), plan, hats, _, dense = _setup(n, n, dx, dy, MAT.G, MAT.nu)
+        kzz = kernels(n, n, dx, dy, MAT)[0]
+        plan = FFTPlan(n, n)
+        hats = [plan.kernel_hat(kzz, n, n)]
+        dense = np.zeros((n * n, n * n)) if n * n <= 450 else np.zeros((1, 1))
+        if dense.shape[0] > 1:
+            dense_matrix(kzz, n, n, dense)
         ws = [np.zeros((n, n)) for _ in range(7)]
         info = np.zeros(3)
         ts = []

@@ -165,13 +165,12 @@ def test_usfd_wear_bands_and_depth():
     assert w.depth[j] == pytest.approx((k * dx * 1e-3 / 7850.0).sum(), rel=1e-12)
 
 
-def test_dense_and_fft_routes_agree(monkeypatch):
-    import wrdyn.contact.exact.solver as solver
+def test_dense_and_fft_routes_agree():
+    from wrdyn.contact.exact.solver import exact
     gap, dx, dy, h = hertz_grid(1.163, 0.659, 20)
     cr = (1e-3, -5e-4, 0.2)
     a = solve_patch(gap, dx, dy, MAT, normal_force=N, creepage=cr, mu=MU, model="exact")
-    monkeypatch.setattr(solver, "DENSE_MAX", 0)
-    b = solve_patch(gap, dx, dy, MAT, normal_force=N, creepage=cr, mu=MU, model="exact")
+    b = exact(gap, dx, dy, MAT, N, None, cr, MU, dense_max=0)
     assert a.info["tangential_route"] == "dense" and b.info["tangential_route"] != "dense"
     assert np.allclose(a.tx, b.tx, atol=1e-5 * MU * a.pmax)
     assert np.allclose(a.ty, b.ty, atol=1e-5 * MU * a.pmax)
