@@ -32,7 +32,7 @@ def positions_loop(dys, yaws, wbp, wc, rbp, rc, r0, eta0, max_gap, work, res, pt
             if with_gap:
                 for j in range(n):
                     gk.gap_grid(gk.GAP_ASYMMETRIC, pts[j], sgn * dys[i], sgn * yaws[i], sgn * res[0],
-                                res[1], wbp, wc, rbp, rc, r0, eta0, 64, 64, 2e-4, 2e-4, gap, tmp)
+                                res[1], wbp, wc, rbp, rc, r0, eta0, 64, 64, 2e-4, 2e-4, 0.0, gap, tmp)
     return n_total
 
 

@@ -7,7 +7,8 @@ from . import profiles
 from .material import Material
 from .geometry import Wheelset, ContactPoint, ContactGeometry
 from . import contact, reference
+from .contact import solve_contact, solve_contacts, solve_wheel
 
 __all__ = ["WrdynError", "profiles", "contact", "reference", "Material", "Wheelset", "ContactPoint",
-           "ContactGeometry"]
+           "ContactGeometry", "solve_contact", "solve_contacts", "solve_wheel"]
 __version__ = "0.1.0"

@@ -117,6 +117,8 @@ def build_parser():
     c.add_argument("--amplitude-mm", type=float, nargs="+", default=[1.0, 2.0, 3.0, 4.0, 5.0],
                    help="lateral amplitudes [mm]")
     c.set_defaults(func=cmd_conicity)
+    from .cli_contact import add_parser as add_contact
+    add_contact(sub, _wheelset_args, _range_mm)
     return p
 
 

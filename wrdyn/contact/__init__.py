@@ -7,8 +7,11 @@ from .fastsim import fastsim
 from .hertz import HertzResult, curvatures, hertz, hertz_from_penetration
 from .kalker_coefficients import kalker_coefficients
 from .patch import solve_patch
+from .point import solve_contact
 from .result import ContactResult
 from .wear import usfd_wear
+from .wheel import WheelContact, normal_forces, solve_contacts, solve_wheel
 
 __all__ = ["hertz", "hertz_from_penetration", "curvatures", "HertzResult", "kalker_coefficients",
-           "fastsim", "solve_patch", "ContactResult", "usfd_wear"]
+           "fastsim", "solve_patch", "ContactResult", "usfd_wear",
+           "solve_contact", "solve_wheel", "solve_contacts", "normal_forces", "WheelContact"]

@@ -108,12 +108,32 @@ def meridian_height(Qy, Qz, ny_, nz_, Py, Pz, s_c, roll, wbp, wc, tmp):
 
 
 @kernel
+def strip_gap(pt, roll, wbp, wc, rbp, rc, r0, y, t3):
+    """(f(y), A(y)) of the nonelliptic gap (eq. 12) at lateral position y [m] from the point:
+    the lateral gap between rail section and wheel meridian, and the wheel's normal curvature
+    along x there (the gap is f + A x^2 on the strip)."""
+    n1 = pt[PT_NY]
+    n2 = pt[PT_NZ]
+    O1 = pt[PT_Y]
+    value_d1_d2(rbp, rc, O1, t3)
+    O2 = t3[0]
+    Pz = O2 + pt[PT_GAP]
+    Qy = O1 + y * n2
+    Qz = O2 - y * n1
+    hr = rail_height(Qy, Qz, n1, n2, rbp, rc, t3)
+    hw, s = meridian_height(Qy, Qz, n1, n2, O1, Pz, pt[PT_S], roll, wbp, wc, t3)
+    value_d1_d2(wbp, wc, s, t3)
+    r = r0 - t3[0]
+    return hw - hr, 0.5 / (r * math.sqrt(1.0 + t3[1] * t3[1]))
+
+
+@kernel
 def gap_grid(kind, pt, dy_ws, yaw, roll, zc, wbp, wc, rbp, rc, r0, eta0,
-             nx, ny, dx, dyg, out, tmp):
+             nx, ny, dx, dyg, y_off, out, tmp):
     """Fill out[nx, ny] with the gap of the given kind around contact point row ``pt``.
 
-    ``dy_ws, yaw, roll, zc`` place the wheelset (right-side form). Returns 0, or 3 for an
-    unknown kind.
+    ``dy_ws, yaw, roll, zc`` place the wheelset (right-side form); the grid's centre is
+    ``y_off`` [m] from the point along y_L. Returns 0, or 3 for an unknown kind.
     """
     e = tmp[0:9].reshape((3, 3))
     t3 = tmp[9:12]
@@ -128,7 +148,7 @@ def gap_grid(kind, pt, dy_ws, yaw, roll, zc, wbp, wc, rbp, rc, r0, eta0,
     O2 = t3[0]
     Pz = O2 + pt[PT_GAP]     # the wheel's trace point sits the trace gap above O
     x0c = -(nx - 1) * 0.5 * dx
-    y0c = -(ny - 1) * 0.5 * dyg
+    y0c = -(ny - 1) * 0.5 * dyg + y_off
     if kind == GAP_ELLIPTIC:
         g0 = pt[PT_GAP] * n2
         for i in range(nx):
@@ -139,15 +159,7 @@ def gap_grid(kind, pt, dy_ws, yaw, roll, zc, wbp, wc, rbp, rc, r0, eta0,
         return 0
     if kind == GAP_NONELLIPTIC:
         for j in range(ny):
-            y = y0c + j * dyg
-            Qy = O1 + y * l1
-            Qz = O2 + y * l2
-            hr = rail_height(Qy, Qz, n1, n2, rbp, rc, t3)
-            hw, s = meridian_height(Qy, Qz, n1, n2, O1, Pz, pt[PT_S], roll, wbp, wc, t3)
-            value_d1_d2(wbp, wc, s, t3)
-            r = r0 - t3[0]
-            a_y = 0.5 / (r * math.sqrt(1.0 + t3[1] * t3[1]))
-            f = hw - hr
+            f, a_y = strip_gap(pt, roll, wbp, wc, rbp, rc, r0, y0c + j * dyg, t3)
             for i in range(nx):
                 x = x0c + i * dx
                 out[i, j] = f + a_y * x * x

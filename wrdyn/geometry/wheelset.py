@@ -160,7 +160,8 @@ class ContactGeometry:
         dy_s, yaw_s, roll_s = self._side_pose(point.side)
         tmp = np.empty(16)
         st = gk.gap_grid(kind, point._record, dy_s, yaw_s, roll_s, self.zc, ws._wbp, ws._wc,
-                         ws._rbp, ws._rc, ws.nominal_radius, ws._eta0, nx, ny, dx, dyg, out, tmp)
+                         ws._rbp, ws._rc, ws.nominal_radius, ws._eta0, nx, ny, dx, dyg, 0.0, out,
+                         tmp)
         if st != 0:
             raise WrdynError(f"gap kind {kind!r} unknown")
 

@@ -1,0 +1,206 @@
+"""solve_contact / solve_wheel / solve_contacts, the nonellipticity switch, `wrdyn contact`."""
+import json
+
+import numpy as np
+import pytest
+
+import wrdyn
+from wrdyn.cli import main
+from wrdyn.contact import point_kernels as pk
+from wrdyn.contact.point import AUTO_RESOLUTION, _cached_workspace, mat_array, thresholds
+
+MAT = wrdyn.Material(E=206e9, nu=0.28)
+MU = 0.5
+Q = 83.3e3
+
+
+@pytest.fixture(scope="module")
+def uic():
+    return wrdyn.Wheelset("S1002", "UIC60", gauge=1.435, back_to_back=1.360, nominal_radius=0.46)
+
+
+@pytest.fixture(scope="module")
+def seed():
+    return wrdyn.Wheelset("S1002CN", "CN60", gauge=1.435, back_to_back=1.353, nominal_radius=0.43)
+
+
+def test_every_model_runs_over_the_range(uic):
+    """dy -8..+10 mm, yaw +-25 mrad, two-point contact included: finite forces, and each wheel's
+    normal forces carry its load."""
+    dys = np.arange(-8, 11, 2) * 1e-3
+    dy, yaw = np.meshgrid(dys, [-25e-3, 0.0, 25e-3])
+    out = wrdyn.solve_contacts(uic, dy.ravel(), yaw.ravel(), Q,
+                               models=("hertz-fastsim", "kp", "exact", "auto"), mu=MU)
+    assert (out["n_points"] >= 1).all() and (out["n_points"] == 2).any()
+    assert np.isfinite(out["force"]).all() and np.isfinite(out["Fx"]).all()
+    ok = out["status"][:, :3] == 0            # hertz-fastsim, kp and auto: always ok
+    assert ok[:, :2].all() and (out["status"][:, 3] == 0).all()
+    exact_ok = (out["status"][:, 2] == 0).mean()
+    assert exact_ok >= 0.9                    # flange + large spin: a few "not converged"
+    # vertical load: the normal components carry Q (load_split); on the tread the creep forces
+    # tilt the vertical force by less than 2 % (at the flange they add to it: Nadal)
+    tread = (np.abs(dy.ravel()) <= 4e-3) & (yaw.ravel() == 0)
+    assert np.allclose(out["force"][tread][..., 2], Q, rtol=0.02)
+    assert (out["force"][..., 2] > 0.5 * Q).all()
+    # a position's models share the geometry: same number of points, same normal forces
+    assert (out["n_points"] == out["n_points"][:, :1]).all()
+    assert np.allclose(out["Fn"][:, 0], out["Fn"][:, 1])
+
+
+def test_mirror_symmetry(uic):
+    dys = np.array([-3e-3, 2e-3, 5e-3])
+    yaws = np.array([4e-3, -10e-3, 25e-3])
+    a = wrdyn.solve_contacts(uic, dys, yaws, Q, models=("kp", "exact"), mu=MU)
+    b = wrdyn.solve_contacts(uic, -dys, -yaws, Q, models=("kp", "exact"), mu=MU)
+    for key in ("Fn", "Fx", "Fy", "Mz", "area", "pmax"):
+        scale = max(np.abs(a[key]).max(), 1e-30)
+        assert np.allclose(a[key][:, 0, 0], b[key][:, 0, 1], atol=1e-7 * scale), key     # kp
+    # the exact solver's grid growth reacts to 1e-12 differences of the mirrored geometry (a
+    # pressure node exactly on the grid edge): area 1.6 %, creep force 0.2 % of mu N (measured)
+    for key in ("Fx", "Fy"):
+        assert np.allclose(a[key][:, 1, 0], b[key][:, 1, 1], atol=5e-3 * MU * Q), key
+    assert np.allclose(a["Fn"][:, 1, 0], b["Fn"][:, 1, 1], rtol=1e-9)
+    for key in ("area", "pmax"):
+        assert np.allclose(a[key][:, 1, 0], b[key][:, 1, 1], rtol=0.03), key
+    S = np.array([1.0, -1.0, 1.0])
+    assert np.allclose(a["force"][:, 0, 0], b["force"][:, 0, 1] * S, atol=1e-6 * Q)
+    assert np.allclose(a["moment"][:, 0, 0], -b["moment"][:, 0, 1] * S, atol=1e-6 * Q)
+
+
+def test_centred_wheelset_balances(uic):
+    out = wrdyn.solve_contacts(uic, 0.0, 0.0, Q, models=("exact",), mu=MU)
+    f = out["force"][0, 0]
+    assert f[0, 1] == pytest.approx(-f[1, 1], rel=1e-9, abs=1e-9)    # lateral forces cancel
+    assert f[0, 0] == pytest.approx(f[1, 0], rel=1e-9, abs=1e-9)
+
+
+def test_load_split_two_points(uic):
+    for dy in np.arange(4.5e-3, 5.3e-3, 0.25e-3):
+        cg = uic.contact_geometry(dy, 0.0)
+        if len(cg.right) == 2:
+            break
+    else:
+        pytest.fail("no two-point contact found between 4.5 and 5.25 mm")
+    fn = wrdyn.contact.normal_forces(cg.right, Q, MAT)
+    nz = np.array([p.frame[2, 2] for p in cg.right])
+    assert (fn * nz).sum() == pytest.approx(Q, rel=1e-12)
+    assert (fn > 0).all()
+    # one approach: the Hertz approach of each point plus its gap is the same
+    d = [wrdyn.contact.hertz(p.A, p.B, f, MAT).penetration / p.frame[2, 2] + p.gap
+         for p, f in zip(cg.right, fn)]
+    assert d[0] == pytest.approx(d[1], rel=1e-9)
+    w = wrdyn.solve_wheel(cg, "right", Q, mu=MU, model="kp")
+    assert w.force[2] == pytest.approx(Q, rel=0.02)
+    assert np.allclose(w.force, sum(r.track_force for r in w.results))
+
+
+def test_hertz_fastsim_is_hertz_on_the_point(seed):
+    cg = seed.contact_geometry(-2e-3, 0.0)
+    p = cg.main("right")
+    r = wrdyn.solve_contact(p, normal_force=Q, mu=MU, model="hertz-fastsim")
+    h = wrdyn.contact.hertz(p.A, p.B, Q, MAT)
+    assert r.area == pytest.approx(h.area, rel=1e-12)
+    assert r.pmax == pytest.approx(h.p0, rel=1e-12)
+    assert r.penetration == pytest.approx(h.penetration, rel=1e-12)
+
+
+def test_seed_cases_models_agree_where_they_should(seed):
+    """The seed's four shifts: KP within 3 % of mu N of the exact solution; Hertz-FASTSIM
+    misses the dy = 6 mm flange-root patch by far more (the case the switch exists for)."""
+    errs = {}
+    for dy in (-2e-3, 0.0, 3e-3, 6e-3):
+        cg = seed.contact_geometry(dy, 0.0)
+        cg.creepages(vx=83.3)
+        p = cg.main("right")
+        r = {m: wrdyn.solve_contact(p, normal_force=Q, mu=MU, model=m, gap="nonelliptic")
+             for m in ("hertz-fastsim", "kp", "exact")}
+        ex = r["exact"]
+        assert ex.status == "ok" and not ex.info["grid"]["grown"] > 2
+        errs[dy] = {m: max(abs(v.Fx - ex.Fx), abs(v.Fy - ex.Fy)) / (MU * Q) for m, v in r.items()}
+        assert errs[dy]["kp"] < 0.03, (dy, errs[dy])
+        assert abs(r["kp"].area / ex.area - 1) < 0.25
+    assert errs[6e-3]["hertz-fastsim"] > 0.1
+    assert errs[-2e-3]["hertz-fastsim"] < 0.02
+
+
+def test_auto_reports_choice_and_blend_is_continuous(seed):
+    cg = seed.contact_geometry(-2e-3, 0.0)
+    cg.creepages(vx=83.3)
+    p = cg.main("right")
+    r = wrdyn.solve_contact(p, normal_force=Q, mu=MU, model="auto")
+    assert r.model in ("hertz-fastsim", "kp", "exact")
+    parts = r.info["nonellipticity_parts"]
+    assert r.nonellipticity == pytest.approx(max(0.2 * parts["asym"], parts["width"],
+                                                 parts["curv"]), rel=1e-12)
+    # thresholds put this point exactly on t1: half Hertz-FASTSIM, half KP
+    thr = thresholds()[0].copy()
+    thr[0] = r.nonellipticity
+    ws, g, v, grids, grids2 = _cached_workspace(128, 128)
+    cgp = p._geometry
+    pose = np.array(cgp._side_pose("right") + (cgp.zc,))
+    wsd = seed
+    prof = (wsd._wbp, wsd._wc, wsd._rbp, wsd._rc, wsd.nominal_radius, wsd._eta0)
+    out = np.zeros(pk.PO_SIZE)
+    args = (p._record, pose, prof, 1, 0, True, Q, *p.creepage, MU, mat_array(MAT), thr,
+            np.zeros(2), np.array(AUTO_RESOLUTION), g, v, ws, grids, grids2, out)
+    pk.solve_point(*args)
+    hf = wrdyn.solve_contact(p, normal_force=Q, mu=MU, model="hertz-fastsim")
+    kp = wrdyn.solve_contact(p, normal_force=Q, mu=MU, model="kp", gap="nonelliptic")
+    assert out[pk.PO_WEIGHT] == pytest.approx(0.5, abs=1e-12)
+    assert out[pk.PO_FX] == pytest.approx(0.5 * (hf.Fx + kp.Fx), rel=1e-9)
+    # moving the measure across the band moves the force smoothly from one model to the other
+    fx = []
+    for t in np.linspace(r.nonellipticity - 2 * thr[1], r.nonellipticity + 2 * thr[1], 9):
+        thr[0] = t
+        pk.solve_point(*args)
+        fx.append(out[pk.PO_FX])
+    assert fx[0] == pytest.approx(kp.Fx, rel=1e-9) and fx[-1] == pytest.approx(hf.Fx, rel=1e-9)
+    steps = np.abs(np.diff(fx))
+    assert steps.max() < 0.45 * abs(kp.Fx - hf.Fx)
+
+
+def test_no_contact_is_a_result(seed):
+    cg = seed.contact_geometry(9e-3, 0.0)
+    far = max(cg.right, key=lambda q: q.gap)
+    r = wrdyn.solve_contact(far, penetration=1e-9, mu=MU, model="kp") if far.gap > 1e-8 else None
+    if r is None:
+        pytest.skip("no separated second point at this position")
+    assert r.status == "no contact" and r.Fn == 0 and r.Fx == 0
+
+
+@pytest.mark.parametrize("kwargs, word", [
+    (dict(model="fast"), "model"), (dict(gap="round"), "gap"), (dict(mu=-0.1), "mu"),
+    (dict(normal_force=-1.0), "normal_force"), (dict(creepage=(np.nan, 0, 0)), "creepage"),
+    (dict(dx=0.0), "dx")])
+def test_bad_input(seed, kwargs, word):
+    p = seed.contact_geometry(0.0, 0.0).main("right")
+    base = dict(normal_force=Q, mu=MU)
+    base.update(kwargs)
+    with pytest.raises(wrdyn.WrdynError, match=word):
+        wrdyn.solve_contact(p, **base)
+
+
+def test_bad_batch_input(seed):
+    with pytest.raises(wrdyn.WrdynError, match="dy"):
+        wrdyn.solve_contacts(seed, [0.0, np.nan], 0.0)
+    with pytest.raises(wrdyn.WrdynError, match="vertical_load"):
+        wrdyn.solve_contacts(seed, [0.0], 0.0, vertical_load=-5.0)
+    with pytest.raises(wrdyn.WrdynError, match="model"):
+        wrdyn.solve_contacts(seed, [0.0], 0.0, models=("exakt",))
+
+
+def test_cli_contact_json_sweep_and_plot(tmp_path, capsys):
+    png = tmp_path / "patch.png"
+    assert main(["contact", "--sweep-dy-mm", "-3:7:1", "--model", "kp", "--json",
+                 "--plot", str(png)]) == 0
+    rows = json.loads(capsys.readouterr().out)
+    assert len(rows) == 11 and [r["dy"] for r in rows][0] == pytest.approx(-3e-3)
+    for r in rows:
+        assert set(r) >= {"left", "right", "left_wheel", "right_wheel"}
+        nz = [np.cos(p["contact_angle"]) for p in r["right"]]
+        assert sum(p["Fn"] * c for p, c in zip(r["right"], nz)) == pytest.approx(83.3e3, rel=1e-3)
+    assert png.stat().st_size > 10_000
+    assert main(["contact", "--dy-mm", "3", "--yaw-mrad", "5"]) == 0
+    text = capsys.readouterr().out
+    assert "Fn[kN]" in text and "right" in text
+    assert main(["contact", "--load-kn", "-1"]) == 2

@@ -1,0 +1,172 @@
+"""``solve_contact``: a geometry contact point through Hertz + FASTSIM, KP, the exact solver,
+or the nonellipticity switch ("auto"); the Python API over :mod:`point_kernels`."""
+import json
+from functools import lru_cache
+
+import numpy as np
+
+from ..errors import WrdynError, check_positive
+from ..kernels.status import STATUS_TEXT
+from ..material import Material
+from ..profiles.standard import models_dir
+from . import point_kernels as pk
+from .exact import kernel as ek
+from .fastsim import check_creepage
+from .kalker_coefficients import table
+from .kp_kernels import R_ROWS, W_ROWS
+from .result import ContactResult
+from .switch_kernels import NE_SIZE
+
+MODELS = {"auto": 0, "hertz-fastsim": 1, "kp": 2, "exact": 3}
+MODEL_NAMES = {1: "hertz-fastsim", 2: "kp", 3: "exact"}
+GAPS = {"elliptic": 0, "nonelliptic": 1, "asymmetric": 2}
+GAP_NAMES = {v: k for k, v in GAPS.items()}
+STEEL = Material(E=206e9, nu=0.28)     # the seed's wheel and rail steel
+GRID_MAX = 128                         # cells per side of the KP / exact grids
+AUTO_RESOLUTION = (40, 28)             # cells per side (KP, exact) when dx is not given
+
+
+@lru_cache(maxsize=None)
+def thresholds():
+    """The switch's thresholds (t1, w1, t2, w2) and their record, models/switch/thresholds.json."""
+    with open(models_dir() / "switch" / "thresholds.json") as fh:
+        rec = json.load(fh)
+    t = rec["thresholds"]
+    return np.array([t["t1"], t["w1"], t["t2"], t["w2"]], dtype=np.float64), rec
+
+
+def point_workspace(nx_max=GRID_MAX, ny_max=GRID_MAX):
+    """Workspace tuple of :func:`point_kernels.solve_point` for grids up to nx_max x ny_max."""
+    n = nx_max * ny_max
+    g, v = table()
+    return (np.zeros(1), np.zeros(n), np.zeros(16), np.zeros(nx_max),
+            np.zeros(W_ROWS * ny_max), np.zeros(R_ROWS * ny_max), np.zeros(16), np.zeros(10),
+            ek.workspace(nx_max, ny_max), np.zeros(ek.EX_SIZE), np.zeros((3, pk.NLINE)),
+            np.zeros(64), np.zeros(32)), g, v
+
+
+@lru_cache(maxsize=2)
+def _cached_workspace(nx_max, ny_max):
+    ws, g, v = point_workspace(nx_max, ny_max)
+    n = nx_max * ny_max
+    return ws, g, v, np.zeros((pk.NGRID, n)), np.zeros((pk.NGRID, n))
+
+
+def check_model(model):
+    if model not in MODELS:
+        raise WrdynError(f"model must be one of {', '.join(MODELS)}, got {model!r}")
+    return MODELS[model]
+
+
+def check_gap_kind(gap):
+    if gap not in GAPS:
+        raise WrdynError(f"gap must be one of {', '.join(GAPS)}, got {gap!r}")
+    return GAPS[gap]
+
+
+def grid_spacing(dx, dy):
+    """(dx, dy) [m] for the kernels: (0, 0) = auto."""
+    if dx is None:
+        if dy is not None:
+            raise WrdynError(f"give dx with dy, got dx=None, dy={dy!r}")
+        return np.zeros(2)
+    dx = check_positive("dx", dx)
+    dy = dx if dy is None else check_positive("dy", dy)
+    return np.array([dx, dy])
+
+
+def mat_array(material):
+    if not isinstance(material, Material):
+        raise WrdynError(f"material must be a wrdyn.Material, got {material!r}")
+    return np.array([material.E_star, material.G, material.nu])
+
+
+def solve_contact(point, normal_force=None, penetration=None, creepage=None, mu=0.3,
+                  material=STEEL, model="auto", gap="asymmetric", dx=None, dy=None):
+    """Solve the contact patch of a geometry contact point (SI units).
+
+    point: a :class:`wrdyn.ContactPoint` (from ``Wheelset.contact_geometry``);
+    normal_force [N] or penetration [m] (rigid approach beyond the point's zero: a second,
+    not yet touching point has a positive gap to close first); creepage: None for the
+    kinematic creepages of the point (``ContactGeometry.creepages``; free rolling at the
+    nominal radius when they were not computed) or (xi, eta, phi [1/m]); mu [-];
+    material (default: steel, E = 206 GPa, nu = 0.28); model: "auto" (the nonellipticity
+    switch), "hertz-fastsim" (always the point's elliptic gap A x^2 + B y^2), "kp", "exact";
+    gap: "elliptic" | "nonelliptic" | "asymmetric", the gap grid of KP and the exact solver;
+    dx, dy [m]: their grid spacing (default: 40 (KP) and 28 (exact) cells over the estimated
+    patch box, which is grown while the patch touches its edge).
+
+    Returns a ContactResult: forces ON THE WHEEL in the point's contact frame, Mz about the
+    contact point, grids with x, y from the contact point; ``model`` the model that was used
+    (the dominant one when two are blended: ``info["blend"]``), ``nonellipticity`` the
+    switch's measure (``info["nonellipticity_parts"]``), ``track_force`` and
+    ``track_moment`` the load on the wheelset in track axes [N], [N m] about its centre.
+    """
+    from ..geometry.wheelset import ContactPoint
+    if not isinstance(point, ContactPoint):
+        raise WrdynError(f"point must be a wrdyn.ContactPoint, got {type(point).__name__}")
+    m = check_model(model)
+    kind = check_gap_kind(gap)
+    mu = check_positive("mu", mu)
+    mat = mat_array(material)
+    if (normal_force is None) == (penetration is None):
+        raise WrdynError("give exactly one of normal_force and penetration, got "
+                         f"normal_force={normal_force!r}, penetration={penetration!r}")
+    force_mode = normal_force is not None
+    load = check_positive("normal_force", normal_force) if force_mode else \
+        check_positive("penetration", penetration)
+    if creepage is None:
+        if point.creepage is None:
+            point._geometry.creepages(vx=1.0)
+        creepage = point.creepage
+    xi, eta, phi = check_creepage(creepage)
+    dxy = grid_spacing(dx, dy)
+    ws, g, v, grids, grids2 = _cached_workspace(GRID_MAX, GRID_MAX)
+    cg = point._geometry
+    pose = np.array(cg._side_pose(point.side) + (cg.zc,))
+    wsd = cg.wheelset
+    prof = (wsd._wbp, wsd._wc, wsd._rbp, wsd._rc, float(wsd.nominal_radius), float(wsd._eta0))
+    out = np.zeros(pk.PO_SIZE)
+    thr, _ = thresholds()
+    st = pk.solve_point(point._record, pose, prof, kind, m, force_mode, load, xi, eta, phi, mu,
+                        mat, thr, dxy, np.array(AUTO_RESOLUTION, dtype=np.int64), g, v, ws,
+                        grids, grids2, out)
+    if st == 3:
+        raise WrdynError(f"the grid needed for this patch exceeds {GRID_MAX} x {GRID_MAX} cells "
+                         f"at dx={dx!r} m: give a coarser dx")
+    return result(point, out, grids, st)
+
+
+def result(point, out, grids, st):
+    """ContactResult from solve_point's outputs (grids copied)."""
+    nx, ny = int(out[pk.PO_NX]), int(out[pk.PO_NY])
+    name = MODEL_NAMES.get(int(out[pk.PO_MODEL]), "hertz-fastsim")
+    parts = {"asym": float(out[pk.PO_ASYM]), "width": float(out[pk.PO_WIDTH]),
+             "curv": float(out[pk.PO_CURV])}
+    if st == 2 or nx == 0:
+        res = ContactResult.no_contact(name, penetration=float(out[pk.PO_PEN]))
+        res.nonellipticity = float(out[pk.PO_NE])
+        res.track_force = np.zeros(3)
+        res.track_moment = np.zeros(3)
+        return res
+    g = [grids[k][:nx * ny].reshape(nx, ny).copy() for k in range(pk.NGRID)]
+    info = {"nonellipticity_parts": parts, "gap": GAP_NAMES[int(out[pk.PO_KIND])], "grid": {"nx": nx, "ny": ny, "dx": float(out[pk.PO_DX]),
+                                                    "dy": float(out[pk.PO_DY]),
+                                                    "y_offset": float(out[pk.PO_YOFF]),
+                                                    "grown": int(out[pk.PO_GROWN])}}
+    if out[pk.PO_PARTNER] > 0:
+        info["blend"] = {"with": MODEL_NAMES[int(out[pk.PO_PARTNER])],
+                         "weight": float(out[pk.PO_WEIGHT])}
+    status = "ok" if st == 0 else STATUS_TEXT.get(int(st), str(st))
+    res = ContactResult(float(out[pk.PO_FN]), float(out[pk.PO_FX]), float(out[pk.PO_FY]),
+                        float(out[pk.PO_MZ]), float(out[pk.PO_PEN]), float(out[pk.PO_AREA]),
+                        float(out[pk.PO_PMAX]), name, status, float(out[pk.PO_NE]), g[0], g[1],
+                        g[2], g[3], g[4], g[7] > 0.5, g[5], g[6], info=info)
+    from .wheel_kernels import track_load
+    six = np.zeros(6)
+    sgn = 1.0 if point.side == "right" else -1.0
+    cg = point._geometry
+    track_load(point._record, sgn, sgn * cg.dy, cg.zc, res.Fn, res.Fx, res.Fy, res.Mz, six)
+    res.track_force = six[:3].copy()
+    res.track_moment = six[3:].copy()
+    return res

@@ -1,0 +1,296 @@
+"""njit kernel: one geometry contact point through the chosen (or switched) contact model.
+
+:func:`solve_point` takes a contact record of :mod:`wrdyn.geometry.kernels` (right-side form)
+and the wheelset pose, and
+
+1. estimates the patch from Hertz (the point's A, B and the load or penetration);
+2. samples the lateral gap line through the point (grown until the full-approach interval
+   fits) and evaluates the nonellipticity measure (:mod:`switch_kernels`);
+3. picks the model (``model`` 1-3, or 0 = auto: by the measure and the thresholds, with a
+   blend of two neighbours inside a band);
+4. Hertz + FASTSIM runs on the point's elliptic gap (A, B); KP and the exact solver run on a
+   gap grid of the requested kind (0 elliptic, 1 nonelliptic, 2 asymmetric) that covers the
+   full-approach interval of the line with a margin, centred on it, and is grown (same
+   spacing, 1.5x the cells) while the patch touches its edge. Under auto with the asymmetric
+   gap, KP runs on the nonelliptic gap (seed section 3.3.1; out[PO_KIND] the gap used).
+
+Outputs: grids of the dominant model in ``grids`` rows (X, Y, P, TX, TY, SX, SY, STICK; each
+viewed as [nx, ny], nx, ny in out), and out[PO_SIZE] (see the PO_* names).
+Auto resolution: ``res`` = (KP cells per side, exact cells per side) when dx = 0.
+"""
+import math
+
+from ..kernels import kernel
+from ..kernels.status import BAD_INPUT, EDGE, NO_CONTACT, NOT_CONVERGED, OK
+from ..geometry.gap_kernels import gap_grid, strip_gap
+from ..geometry.kernels import PT_A, PT_B, PT_GAP, PT_NZ
+from .exact.kernel import EX_AREA, EX_EDGE, EX_FN, EX_FX, EX_FY, EX_MZ, EX_PEN, EX_PMAX, exact_solve
+from .fastsim_kernels import BOUND_PARABOLIC, fastsim
+from .hertz_kernels import HZ_AX, HZ_BY, HZ_P0, HZ_PEN, hertz
+from .kalker_coefficients import kalker_cij
+from .kp_kernels import R_ROWS, W_ROWS, kp
+from .switch_kernels import EXACT, HERTZ_FASTSIM, KP, NE_OK, NE_VALUE, NE_YL, NE_YR, \
+    NE_AMIN, NE_SIZE, nonellipticity, select
+
+(PO_FN, PO_FX, PO_FY, PO_MZ, PO_PEN, PO_AREA, PO_PMAX, PO_MODEL, PO_PARTNER, PO_WEIGHT,
+ PO_NE, PO_ASYM, PO_WIDTH, PO_CURV, PO_STATUS, PO_NX, PO_NY, PO_DX, PO_DY, PO_YOFF,
+ PO_GROWN, PO_KIND) = range(22)
+PO_SIZE = 22
+NLINE = 33              # samples of the lateral gap line
+FASTSIM_N = 20          # FASTSIM elements per strip and strips
+NGRID = 8               # grid rows: X, Y, P, TX, TY, SX, SY, STICK
+MAX_GROW = 3
+EXACT_TOL = (1e-9, 1e-6)
+
+
+@kernel
+def _hertz_estimate(A, B, force_mode, load, gap0, e_star, hz):
+    """Hertz on the point's curvatures: hz filled; returns the normal force (0: no contact)."""
+    if force_mode:
+        hertz(A, B, load, e_star, hz)
+        return load
+    pen = load - gap0
+    if pen <= 0.0:
+        return 0.0
+    hertz(A, B, 1.0, e_star, hz)
+    n = (pen / hz[HZ_PEN]) ** 1.5
+    hertz(A, B, n, e_star, hz)
+    return n
+
+
+@kernel
+def _line(pt, roll, wbp, wc, rbp, rc, r0, half, line, t3):
+    for j in range(NLINE):
+        y = (j - NLINE // 2) * half / (NLINE // 2)
+        f, a = strip_gap(pt, roll, wbp, wc, rbp, rc, r0, y, t3)
+        line[0, j] = y
+        line[1, j] = f
+        line[2, j] = a
+
+
+@kernel
+def _run_fastsim(pt, fn, force_mode, load, gap0, xi, eta, phi, mu, e_star, G, nu, tab_g,
+                 tab_v, hz, sc, grids, res):
+    """Hertz + FASTSIM on the point's elliptic gap; res = Fn, Fx, Fy, Mz, pen, area, pmax,
+    edge, nx, ny."""
+    n = FASTSIM_N
+    m = n * n
+    X = grids[0][:m].reshape((n, n))
+    Y = grids[1][:m].reshape((n, n))
+    P = grids[2][:m].reshape((n, n))
+    PX = grids[3][:m].reshape((n, n))
+    PY = grids[4][:m].reshape((n, n))
+    SX = grids[5][:m].reshape((n, n))
+    SY = grids[6][:m].reshape((n, n))
+    ST = grids[7][:m].reshape((n, n))
+    a = hz[HZ_AX]
+    b = hz[HZ_BY]
+    c3 = sc[0:3]
+    kalker_cij(a / b, nu, tab_g, tab_v, c3)
+    fastsim(a, b, fn, mu, G, c3[0], c3[1], c3[2], xi, eta, phi, BOUND_PARABOLIC, False,
+            X, Y, P, PX, PY, SX, SY, ST, sc[3:6], sc[6:10])
+    res[0] = fn
+    res[1] = sc[3]
+    res[2] = sc[4]
+    res[3] = sc[5]
+    res[4] = hz[HZ_PEN] + gap0
+    res[5] = math.pi * a * b
+    res[6] = hz[HZ_P0]
+    res[7] = 0.0
+    res[8] = n
+    res[9] = n
+    return OK
+
+
+@kernel
+def _run_grid(model, kind, pt, pose, prof, force_mode, load, xi, eta, phi, mu, e_star, G, nu,
+              tab_g, tab_v, nx, ny, dx, dy, y_off, ws, grids, res):
+    """KP (model 2) or exact (model 3) on a gap grid of the given kind; res as _run_fastsim."""
+    dy_s, yaw_s, roll_s, zc = pose[0], pose[1], pose[2], pose[3]
+    wbp, wc, rbp, rc, r0, eta0 = prof
+    m = nx * ny
+    X = grids[0][:m].reshape((nx, ny))
+    Y = grids[1][:m].reshape((nx, ny))
+    P = grids[2][:m].reshape((nx, ny))
+    PX = grids[3][:m].reshape((nx, ny))
+    PY = grids[4][:m].reshape((nx, ny))
+    SX = grids[5][:m].reshape((nx, ny))
+    SY = grids[6][:m].reshape((nx, ny))
+    ST = grids[7][:m].reshape((nx, ny))
+    gap = ws[1][:m].reshape((nx, ny))
+    gap_grid(kind, pt, dy_s, yaw_s, roll_s, zc, wbp, wc, rbp, rc, r0, eta0, nx, ny, dx, dy,
+             y_off, gap, ws[2])
+    for i in range(nx):
+        for j in range(ny):
+            X[i, j] = (i - (nx - 1) * 0.5) * dx
+            Y[i, j] = (j - (ny - 1) * 0.5) * dy + y_off
+    fn = load if force_mode else 0.0
+    pen = 0.0 if force_mode else load
+    if model == KP:
+        o = ws[7]
+        st = kp(gap, dx, dy, e_star, G, nu, fn, pen, -1.0, mu, xi, eta, phi, tab_g, tab_v,
+                P, PX, PY, SX, SY, ST, ws[3][:nx], ws[4][:W_ROWS * ny].reshape((W_ROWS, ny)),
+                ws[5][:R_ROWS * ny].reshape((R_ROWS, ny)), ws[6], o)
+        for k in range(7):
+            res[k] = o[k]
+        res[7] = 1.0 if st == EDGE else 0.0
+        if st == EDGE:
+            st = OK
+    else:
+        o = ws[9]
+        st = exact_solve(gap, dx, dy, G, nu, force_mode, fn if force_mode else pen, xi, eta,
+                         phi, mu, EXACT_TOL[0], EXACT_TOL[1], 500, 500, ws[8], P, PX, PY, SX,
+                         SY, ST, o)
+        res[0] = o[EX_FN]
+        res[1] = o[EX_FX]
+        res[2] = o[EX_FY]
+        res[3] = o[EX_MZ]
+        res[4] = o[EX_PEN]
+        res[5] = o[EX_AREA]
+        res[6] = o[EX_PMAX]
+        res[7] = o[EX_EDGE]
+    # Mz about the contact point (the grid is centred y_off from it)
+    res[3] -= y_off * res[1]
+    res[8] = nx
+    res[9] = ny
+    return st
+
+
+@kernel
+def _run(model, kind, pt, pose, prof, fn_est, force_mode, load, gap0, xi, eta, phi, mu,
+         e_star, G, nu, tab_g, tab_v, hz, box, dxy, resn, ws, grids, res):
+    """One model; for the grid models the box (y_l, y_r, half-length) sets the grid, grown
+    while the patch touches its edge. res[10] = growth steps, res[11..13] = dx, dy, y_off."""
+    if model == HERTZ_FASTSIM:
+        st = _run_fastsim(pt, fn_est, force_mode, load, gap0, xi, eta, phi, mu, e_star, G,
+                          nu, tab_g, tab_v, hz, ws[12], grids, res)
+        res[10] = 0
+        res[11] = 0.0
+        res[12] = 0.0
+        res[13] = 0.0
+        return st
+    yl, yr, hl = box[0], box[1], box[2]
+    width = yr - yl
+    y_off = 0.5 * (yl + yr)
+    nmax_x = ws[3].shape[0]
+    nmax_y = ws[4].shape[0] // W_ROWS
+    if dxy[0] > 0.0:
+        dx = dxy[0]
+        dy = dxy[1]
+    else:
+        nres = resn[0] if model == KP else resn[1]
+        dx = 2.0 * hl / nres
+        dy = width / nres
+    nx = int(math.ceil(2.0 * hl / dx)) + 1
+    ny = int(math.ceil(width / dy)) + 1
+    st = OK
+    for grow in range(MAX_GROW + 1):
+        if nx > nmax_x or ny > nmax_y or nx * ny > ws[1].shape[0]:
+            return BAD_INPUT
+        st = _run_grid(model, kind, pt, pose, prof, force_mode, load, xi, eta, phi, mu, e_star,
+                       G, nu, tab_g, tab_v, nx, ny, dx, dy, y_off, ws, grids, res)
+        res[10] = grow
+        res[11] = dx
+        res[12] = dy
+        res[13] = y_off
+        if res[7] == 0.0 or st == NO_CONTACT:
+            break
+        if grow == MAX_GROW:
+            return EDGE
+        nx = min(int(nx * 1.5) + 1, nmax_x)
+        ny = min(int(ny * 1.5) + 1, nmax_y)
+    return st
+
+
+@kernel
+def solve_point(pt, pose, prof, kind, model, force_mode, load, xi, eta, phi, mu, mat, thr,
+                dxy, resn, tab_g, tab_v, ws, grids, grids2, out):
+    """Solve contact record pt (right-side form) at pose (dy, yaw, roll, zc) of the wheelset;
+    prof = (wbp, wc, rbp, rc, r0, eta0); kind 0-2 (gap); model 0 auto, 1-3; force_mode:
+    load is the normal force [N], else the penetration beyond the point's zero [m];
+    mat = (E*, G, nu); thr = switch thresholds; dxy = (dx, dy) [m] of the grid models
+    (0: auto by resn). Workspace ws (:func:`wrdyn.contact.point.point_workspace`), grids /
+    grids2: [NGRID, n] output and scratch grids. Returns the status (also out[PO_STATUS])."""
+    for k in range(PO_SIZE):
+        out[k] = 0.0
+    e_star, G, nu = mat[0], mat[1], mat[2]
+    A = pt[PT_A]
+    B = pt[PT_B]
+    gap0 = pt[PT_GAP] * pt[PT_NZ]
+    hz = ws[12][10:18]
+    if not (A > 0.0 and B > 0.0):
+        out[PO_STATUS] = BAD_INPUT
+        return BAD_INPUT
+    fn_est = _hertz_estimate(A, B, force_mode, load, gap0, e_star, hz)
+    if fn_est <= 0.0:
+        out[PO_STATUS] = NO_CONTACT
+        out[PO_PEN] = load
+        out[PO_MODEL] = max(model, 1)
+        return NO_CONTACT
+    delta = hz[HZ_PEN]
+    # lateral gap line and the measure
+    line = ws[10]
+    ne = ws[11][:NE_SIZE]
+    half = 3.0 * hz[HZ_BY]
+    for _ in range(5):
+        _line(pt, pose[2], prof[0], prof[1], prof[2], prof[3], prof[4], half, line, ws[2])
+        nonellipticity(line[0], line[1], line[2], NLINE, B, delta, ws[11][8:10], ne)
+        if ne[NE_OK] > 0.0:
+            break
+        half *= 2.0
+    out[PO_NE] = ne[NE_VALUE]
+    out[PO_ASYM] = ne[1]
+    out[PO_WIDTH] = ne[2]
+    out[PO_CURV] = ne[3]
+    box = ws[11][12:15]
+    w = ne[NE_YR] - ne[NE_YL]
+    box[0] = ne[NE_YL] - 0.1 * w
+    box[1] = ne[NE_YR] + 0.1 * w
+    box[2] = 1.1 * math.sqrt(delta / ne[NE_AMIN])
+    sel = ws[11][16:19]
+    if model == 0:
+        select(ne[NE_VALUE], thr, sel)
+    else:
+        sel[0] = model
+        sel[1] = 0
+        sel[2] = 0.0
+    m1 = int(sel[0])
+    m2 = int(sel[1])
+    # auto: KP on the nonelliptic gap even when the asymmetric one is asked for (seed 3.3.1:
+    # the nonelliptic gap suffices where KP does; the exact solver gets the asymmetric gap)
+    kind1 = kind
+    kind2 = kind
+    if model == 0 and kind == 2:
+        if m1 == KP:
+            kind1 = 1
+        if m2 == KP:
+            kind2 = 1
+    if m1 == HERTZ_FASTSIM:
+        kind1 = 0
+    out[PO_KIND] = kind1
+    res = ws[11][20:34]
+    st = _run(m1, kind1, pt, pose, prof, fn_est, force_mode, load, gap0, xi, eta, phi, mu,
+              e_star, G, nu, tab_g, tab_v, hz, box, dxy, resn, ws, grids, res)
+    for k in range(7):
+        out[k] = res[k]
+    out[PO_MODEL] = m1
+    out[PO_NX] = res[8]
+    out[PO_NY] = res[9]
+    out[PO_GROWN] = res[10]
+    out[PO_DX] = res[11]
+    out[PO_DY] = res[12]
+    out[PO_YOFF] = res[13]
+    if m2 > 0 and st == OK:
+        res2 = ws[11][34:48]
+        st2 = _run(m2, kind2, pt, pose, prof, fn_est, force_mode, load, gap0, xi, eta, phi, mu,
+                   e_star, G, nu, tab_g, tab_v, hz, box, dxy, resn, ws, grids2, res2)
+        if st2 == OK:
+            # weight of the dominant model
+            wd = sel[2] if m1 > m2 else 1.0 - sel[2]
+            for k in range(7):
+                out[k] = wd * res[k] + (1.0 - wd) * res2[k]
+            out[PO_PARTNER] = m2
+            out[PO_WEIGHT] = 1.0 - wd
+    if st == NOT_CONVERGED or st == EDGE or st == BAD_INPUT or st == NO_CONTACT:
+        out[PO_STATUS] = st
+    return st

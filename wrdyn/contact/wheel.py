@@ -1,0 +1,135 @@
+"""Wheel and batch level: a wheel's contact points under its vertical load, forces on the
+wheelset in track axes, and many positions x models in one compiled call (Python API over
+:mod:`wheel_kernels`)."""
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..errors import WrdynError, check_finite, check_positive
+from ..geometry import kernels as gkern
+from . import point_kernels as pk
+from . import wheel_kernels as wk
+from .point import (AUTO_RESOLUTION, GRID_MAX, MODEL_NAMES, STEEL, _cached_workspace,
+                    check_gap_kind, check_model, grid_spacing, mat_array, solve_contact,
+                    thresholds)
+
+
+@dataclass
+class WheelContact:
+    """A wheel's contact: ``points`` (ContactPoint), ``results`` (ContactResult, same order),
+    ``force`` [N] and ``moment`` [N m] from the rails ON THE WHEELSET through this wheel, track
+    axes, moment about the wheelset centre; ``vertical_load`` [N] as prescribed."""
+
+    side: str
+    points: list
+    results: list
+    force: np.ndarray
+    moment: np.ndarray
+    vertical_load: float
+
+
+def normal_forces(points, vertical_load, material=STEEL):
+    """Normal force [N] of each contact point of one wheel under the vertical wheel load [N]
+    (one rigid approach of the wheel, Hertz stiffness per point; sum Fn n_z = load)."""
+    q = check_positive("vertical_load", vertical_load)
+    if not points:
+        return np.zeros(0)
+    pts = np.array([p._record for p in points])
+    fn = np.zeros(len(points))
+    wk.load_split(pts, len(points), q, material.E_star, np.zeros(8), fn)
+    return fn
+
+
+def solve_wheel(cg, side, vertical_load, creepage=None, mu=0.3, material=STEEL, model="auto",
+                gap="asymmetric", dx=None, dy=None):
+    """All contact points of one wheel (``side`` "left" | "right") of ContactGeometry ``cg``
+    under the vertical wheel load [N]; other arguments as :func:`solve_contact` (creepage None:
+    each point's kinematic creepages). Returns a WheelContact."""
+    if side not in ("left", "right"):
+        raise WrdynError(f"side must be 'left' or 'right', got {side!r}")
+    pts = cg.left if side == "left" else cg.right
+    fn = normal_forces(pts, vertical_load, material)
+    results = []
+    force = np.zeros(3)
+    moment = np.zeros(3)
+    for p, f in zip(pts, fn):
+        if f <= 0:
+            from .result import ContactResult
+            r = ContactResult.no_contact(model)
+            r.track_force, r.track_moment = np.zeros(3), np.zeros(3)
+        else:
+            r = solve_contact(p, normal_force=f, creepage=creepage, mu=mu, material=material,
+                              model=model, gap=gap, dx=dx, dy=dy)
+        results.append(r)
+        force += r.track_force
+        moment += r.track_moment
+    return WheelContact(side, list(pts), results, force, moment, float(vertical_load))
+
+
+def solve_contacts(wheelset, dy, yaw=0.0, vertical_load=83.3e3, models=("auto",), vx=83.3,
+                   vy=0.0, yaw_rate=0.0, omega=None, mu=0.3, material=STEEL, gap="asymmetric",
+                   dx=None, dy_grid=None):
+    """Many wheelset positions x contact models in one compiled call (sweeps, integrators).
+
+    dy, yaw: lateral shifts [m] and yaw angles [rad] (broadcast to one length n);
+    vertical_load: wheel load [N] (scalar, or [n, 2] left/right); models: names; vx [m/s],
+    vy [m/s], yaw_rate [rad/s], omega [rad/s] (default vx / nominal radius) for the kinematic
+    creepages. Returns a dict of arrays, side axis 0 left, 1 right:
+    ``force`` [n, m, 2, 3] and ``moment`` [n, m, 2, 3] on the wheelset (track axes, about its
+    centre); ``Fn, Fx, Fy, Mz, area, pmax, penetration, nonellipticity, model``
+    [n, m, 2, MAX_POINTS] per contact point (contact frame; model 1 hertz-fastsim, 2 kp,
+    3 exact, 0 no point); ``n_points`` [n, m, 2]; ``status`` [n, m, 2] (0 ok); ``roll`` [n].
+    """
+    dys, yaws = np.broadcast_arrays(np.atleast_1d(np.asarray(dy, dtype=float)),
+                                    np.atleast_1d(np.asarray(yaw, dtype=float)))
+    dys, yaws = np.ascontiguousarray(dys), np.ascontiguousarray(yaws)
+    for name, arr in (("dy", dys), ("yaw", yaws)):
+        if not np.isfinite(arr).all():
+            raise WrdynError(f"{name} must be finite, got {arr[~np.isfinite(arr)][0]!r}")
+    if np.abs(yaws).max() > 0.2:
+        raise WrdynError(f"yaw must be within +-0.2 rad, got {yaws[np.abs(yaws).argmax()]!r}")
+    n = dys.shape[0]
+    try:
+        loads = np.broadcast_to(np.asarray(vertical_load, dtype=float), (n, 2)).copy()
+    except ValueError:
+        raise WrdynError(f"vertical_load must be a scalar or [n, 2], got shape "
+                         f"{np.shape(vertical_load)}") from None
+    if not (np.isfinite(loads).all() and (loads > 0).all()):
+        raise WrdynError(f"vertical_load must be > 0 and finite, got {vertical_load!r}")
+    codes = np.array([check_model(m) for m in models], dtype=np.int64)
+    kind = check_gap_kind(gap)
+    mu = check_positive("mu", mu)
+    vx = check_positive("vx", vx)
+    omega = vx / wheelset.nominal_radius if omega is None else check_finite("omega", omega)
+    vel = np.tile([vx, check_finite("vy", vy), 0.0, 0.0, check_finite("yaw_rate", yaw_rate),
+                   omega], (n, 1))
+    dxy = grid_spacing(dx, dy_grid)
+    ws, g, v, grids, grids2 = _cached_workspace(GRID_MAX, GRID_MAX)
+    thr, _ = thresholds()
+    m = codes.shape[0]
+    geo = np.zeros((n, wk.GEO_SIZE))
+    pout = np.zeros((n, m, 2, wk.MAX_POINTS, pk.PO_SIZE))
+    wout = np.zeros((n, m, 2, wk.WH_SIZE))
+    work = np.zeros((9, 512))
+    pts = np.zeros((wk.MAX_POINTS, gkern.PT_SIZE))
+    creep = np.zeros((wk.MAX_POINTS, 3))
+    fn = np.zeros(wk.MAX_POINTS)
+    wb = wheelset
+    prof = (wb._wbp, wb._wc, wb._rbp, wb._rc, float(wb.nominal_radius), float(wb._eta0))
+    wk.batch(dys, yaws, vel, loads, codes, kind, mu, mat_array(material), thr, dxy,
+             np.array(AUTO_RESOLUTION, dtype=np.int64), prof, float(wb.max_gap), g, v, work,
+             pts, creep, fn, ws, grids, grids2, geo, pout, wout)
+    bad = np.nonzero(geo[:, wk.GEO_STATUS] != 0)[0]
+    if bad.size:
+        i = bad[0]
+        raise WrdynError(f"no contact geometry at dy = {dys[i]!r} m, yaw = {yaws[i]!r} rad")
+    out = {"roll": geo[:, wk.GEO_ROLL].copy(), "force": wout[..., 0:3].copy(),
+           "moment": wout[..., 3:6].copy(), "n_points": wout[..., wk.WH_NPTS].astype(int),
+           "status": wout[..., wk.WH_STATUS].astype(int)}
+    for key, col in (("Fn", pk.PO_FN), ("Fx", pk.PO_FX), ("Fy", pk.PO_FY), ("Mz", pk.PO_MZ),
+                     ("area", pk.PO_AREA), ("pmax", pk.PO_PMAX), ("penetration", pk.PO_PEN),
+                     ("nonellipticity", pk.PO_NE)):
+        out[key] = pout[..., col].copy()
+    out["model"] = pout[..., pk.PO_MODEL].astype(int)
+    out["model_names"] = dict(MODEL_NAMES)
+    return out

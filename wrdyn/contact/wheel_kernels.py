@@ -1,0 +1,162 @@
+"""njit kernels: a wheel's contact points together, forces on the wheelset, and batches.
+
+* :func:`load_split`: a wheel's vertical load Q shared by its contact points through one rigid
+  vertical approach d of the wheel: point i (vertical gap g_i, normal component n_z,i) carries
+  Fn_i = K_i ((d - g_i) n_z,i)^1.5 (Hertz on its A, B), and sum Fn_i n_z,i = Q (Newton from the
+  right on the convex, increasing sum: monotone convergence).
+* :func:`track_load`: the contact-frame forces of a point as the force and the moment about the
+  wheelset centre ON THE WHEELSET, in track axes (mirror image for the left wheel).
+* :func:`solve_side` and :func:`batch`: positions x models in one compiled call.
+"""
+import math
+
+from ..kernels import kernel
+from ..kernels.status import BAD_INPUT, NO_CONTACT, OK
+from ..geometry.creepage_kernels import kinematic_creepage
+from ..geometry.kernels import PT_A, PT_B, PT_GAP, PT_NY, PT_NZ, PT_SIZE, PT_X, PT_Y, PT_Z, \
+    contact_points, solve_roll
+from .hertz_kernels import HZ_PEN, hertz
+from .point_kernels import PO_FN, PO_FX, PO_FY, PO_MZ, PO_SIZE, PO_STATUS, solve_point
+
+WH_FX, WH_FY, WH_FZ, WH_MX, WH_MY, WH_MZ, WH_NPTS, WH_STATUS, WH_FN = range(9)
+WH_SIZE = 9
+GEO_ROLL, GEO_ZC, GEO_STATUS = range(3)
+GEO_SIZE = 3
+MAX_POINTS = 4
+
+
+@kernel
+def load_split(pts, n, Q, e_star, hz, fn):
+    """Normal forces fn[n] [N] of a wheel's points under the vertical load Q [N]."""
+    gmin = 1e300
+    for i in range(n):
+        gmin = min(gmin, pts[i, PT_GAP])
+    # Hertz approach of each point under 1 N: Fn = (delta / d1)^1.5
+    d = 0.0
+    for i in range(n):
+        hertz(pts[i, PT_A], pts[i, PT_B], 1.0, e_star, hz)
+        fn[i] = hz[HZ_PEN]
+        if pts[i, PT_GAP] == gmin:
+            nz = pts[i, PT_NZ]
+            d = gmin + (Q / nz) ** (2.0 / 3.0) * fn[i] / nz
+    d1 = fn
+    for _ in range(60):
+        s = 0.0
+        ds = 0.0
+        for i in range(n):
+            nz = pts[i, PT_NZ]
+            a = (d - pts[i, PT_GAP]) * nz
+            if a > 0.0:
+                s += (a / d1[i]) ** 1.5 * nz
+                ds += 1.5 * math.sqrt(a / d1[i]) / d1[i] * nz * nz
+        step = (s - Q) / ds
+        d -= step
+        if abs(step) <= 1e-15 + 1e-13 * abs(d):
+            break
+    for i in range(n):
+        nz = pts[i, PT_NZ]
+        a = (d - pts[i, PT_GAP]) * nz
+        fn[i] = (a / d1[i]) ** 1.5 if a > 0.0 else 0.0
+    return d
+
+
+@kernel
+def track_load(pt, sgn, dy_s, zc, fn, fx, fy, mz, out6):
+    """Force (0:3) and moment about the wheelset centre (3:6) from the rail ON THE WHEELSET,
+    track axes, physical side (sgn -1 left: mirror image of the right-side form, where
+    x_L = (1, 0, 0), y_L = (0, n_z, -n_y), n = (0, n_y, n_z)). The spin moment mz acts
+    about n."""
+    ny_ = pt[PT_NY]
+    nz_ = pt[PT_NZ]
+    Fx = fx
+    Fy = fy * nz_ + fn * ny_
+    Fz = -fy * ny_ + fn * nz_
+    rx = pt[PT_X]
+    ry = pt[PT_Y] - dy_s
+    rz = pt[PT_Z] - zc
+    out6[0] = Fx
+    out6[1] = sgn * Fy
+    out6[2] = Fz
+    out6[3] = sgn * (ry * Fz - rz * Fy)
+    out6[4] = rz * Fx - rx * Fz + mz * ny_
+    out6[5] = sgn * (rx * Fy - ry * Fx + mz * nz_)
+
+
+@kernel
+def solve_side(pts, n, sgn, pose, prof, kind, model, Q, creep, mu, mat, thr, dxy, resn,
+               tab_g, tab_v, ws, grids, grids2, fn, pout, wout):
+    """All points of one wheel under its vertical load Q [N] (split by :func:`load_split`),
+    creepages creep[n, 3]; per-point results pout[n, PO_SIZE], wheel totals wout[WH_SIZE]."""
+    for k in range(WH_SIZE):
+        wout[k] = 0.0
+    if n == 0:
+        wout[WH_STATUS] = NO_CONTACT
+        return NO_CONTACT
+    load_split(pts, n, Q, mat[0], ws[12][10:18], fn)
+    six = ws[11][56:62]
+    st = OK
+    for i in range(n):
+        if fn[i] <= 0.0:
+            for k in range(PO_SIZE):
+                pout[i, k] = 0.0
+            pout[i, PO_STATUS] = NO_CONTACT
+            continue
+        s = solve_point(pts[i], pose, prof, kind, model, True, fn[i], creep[i, 0], creep[i, 1],
+                        creep[i, 2], mu, mat, thr, dxy, resn, tab_g, tab_v, ws, grids, grids2,
+                        pout[i])
+        if s != OK:
+            st = max(st, s)
+            if s == BAD_INPUT:
+                continue
+        track_load(pts[i], sgn, pose[0], pose[3], pout[i, PO_FN], pout[i, PO_FX],
+                   pout[i, PO_FY], pout[i, PO_MZ], six)
+        for k in range(6):
+            wout[k] += six[k]
+        wout[WH_FN] += pout[i, PO_FN]
+    wout[WH_NPTS] = n
+    wout[WH_STATUS] = st
+    return st
+
+
+@kernel
+def batch(dys, yaws, vel, loads, models, kind, mu, mat, thr, dxy, resn, prof, max_gap, tab_g,
+          tab_v, work, pts, creep, fn, ws, grids, grids2, geo, pout, wout):
+    """work: geometry workspace [9, 512]. Positions x models in one call. dys, yaws [n]; vel[n, 6] = (vx, vy, vz, roll_rate,
+    yaw_rate, omega) for the kinematic creepages; loads[n, 2] vertical wheel loads (left,
+    right) [N]; models[m] (0 auto, 1-3). Outputs geo[n, GEO_SIZE], pout[n, m, 2, MAX_POINTS,
+    PO_SIZE], wout[n, m, 2, WH_SIZE] (side 0 left, 1 right). Returns the worst status."""
+    wbp, wc, rbp, rc, r0, eta0 = prof
+    npos = dys.shape[0]
+    worst = OK
+    res2 = work[8, 0:2]       # rows 0-7 belong to the geometry kernels
+    pose = work[8, 2:6]
+    for p in range(npos):
+        dy = dys[p]
+        yaw = yaws[p]
+        st = solve_roll(dy, yaw, wbp, wc, rbp, rc, r0, eta0, work, res2)
+        geo[p, GEO_STATUS] = st
+        if st != OK:
+            worst = max(worst, BAD_INPUT)
+            continue
+        roll = res2[0]
+        zc = res2[1]
+        geo[p, GEO_ROLL] = roll
+        geo[p, GEO_ZC] = zc
+        for side in range(2):
+            sgn = -1.0 if side == 0 else 1.0
+            n = contact_points(sgn * dy, sgn * yaw, sgn * roll, zc, wbp, wc, rbp, rc, r0, eta0,
+                               max_gap, work, pts)
+            for i in range(n):
+                kinematic_creepage(pts[i], sgn * dy, sgn * yaw, sgn * roll, zc, vel[p, 0],
+                                   sgn * vel[p, 1], vel[p, 2], sgn * vel[p, 3], sgn * vel[p, 4],
+                                   vel[p, 5], creep[i])
+            pose[0] = sgn * dy
+            pose[1] = sgn * yaw
+            pose[2] = sgn * roll
+            pose[3] = zc
+            for m in range(models.shape[0]):
+                s = solve_side(pts, n, sgn, pose, prof, kind, models[m], loads[p, side], creep,
+                               mu, mat, thr, dxy, resn, tab_g, tab_v, ws, grids, grids2, fn,
+                               pout[p, m, side], wout[p, m, side])
+                worst = max(worst, s)
+    return worst
