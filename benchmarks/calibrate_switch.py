@@ -73,10 +73,10 @@ def run(quick=False):
         def err(r):
             return max(abs(r.Fx - ref.Fx), abs(r.Fy - ref.Fy)) / scale_f
 
-        parts = hf.info["nonellipticity_parts"]
+        parts = kp.info["nonellipticity_parts"]
         rows.append({"setup": name, "dy_mm": round(dy * 1e3, 3), "yaw_mrad": round(yaw * 1e3, 3),
                      "point": k, "creep_scale": scale, "Fn_N": round(f, 1),
-                     "nonellipticity": hf.nonellipticity, **parts,
+                     "nonellipticity": kp.nonellipticity, **parts,
                      "floor": max(abs(hf.Fx - ell.Fx), abs(hf.Fy - ell.Fy)) / scale_f,
                      "err_hertz_fastsim": err(hf), "err_kp": err(kp), "err_exact_auto_grid": err(ex),
                      "ref_Fx_N": ref.Fx, "ref_Fy_N": ref.Fy, "ref_status": ref.status})

@@ -145,11 +145,14 @@ def result(point, out, grids, st):
              "curv": float(out[pk.PO_CURV])}
     if st == 2 or nx == 0:
         res = ContactResult.no_contact(name, penetration=float(out[pk.PO_PEN]))
-        res.nonellipticity = float(out[pk.PO_NE])
+        res.nonellipticity = None if out[pk.PO_NE] < 0 else float(out[pk.PO_NE])
         res.track_force = np.zeros(3)
         res.track_moment = np.zeros(3)
         return res
     g = [grids[k][:nx * ny].reshape(nx, ny).copy() for k in range(pk.NGRID)]
+    nonell = None if out[pk.PO_NE] < 0 else float(out[pk.PO_NE])   # forced hertz-fastsim: no measure
+    if nonell is None:
+        parts = None
     info = {"nonellipticity_parts": parts, "gap": GAP_NAMES[int(out[pk.PO_KIND])], "grid": {"nx": nx, "ny": ny, "dx": float(out[pk.PO_DX]),
                                                     "dy": float(out[pk.PO_DY]),
                                                     "y_offset": float(out[pk.PO_YOFF]),
@@ -160,7 +163,7 @@ def result(point, out, grids, st):
     status = "ok" if st == 0 else STATUS_TEXT.get(int(st), str(st))
     res = ContactResult(float(out[pk.PO_FN]), float(out[pk.PO_FX]), float(out[pk.PO_FY]),
                         float(out[pk.PO_MZ]), float(out[pk.PO_PEN]), float(out[pk.PO_AREA]),
-                        float(out[pk.PO_PMAX]), name, status, float(out[pk.PO_NE]), g[0], g[1],
+                        float(out[pk.PO_PMAX]), name, status, nonell, g[0], g[1],
                         g[2], g[3], g[4], g[7] > 0.5, g[5], g[6], info=info)
     from .wheel_kernels import track_load
     six = np.zeros(6)

@@ -228,6 +228,17 @@ def solve_point(pt, pose, prof, kind, model, force_mode, load, xi, eta, phi, mu,
         out[PO_MODEL] = max(model, 1)
         return NO_CONTACT
     delta = hz[HZ_PEN]
+    if model == HERTZ_FASTSIM:      # no grid, no switch: the line is not needed
+        res = ws[11][20:34]
+        st = _run_fastsim(pt, fn_est, force_mode, load, gap0, xi, eta, phi, mu, e_star, G, nu,
+                          tab_g, tab_v, hz, ws[12], grids, res)
+        for k in range(7):
+            out[k] = res[k]
+        out[PO_NE] = -1.0
+        out[PO_MODEL] = HERTZ_FASTSIM
+        out[PO_NX] = res[8]
+        out[PO_NY] = res[9]
+        return st
     # lateral gap line and the measure
     line = ws[10]
     ne = ws[11][:NE_SIZE]
