@@ -1,5 +1,4 @@
 """matplotlib figures (PNG) of contact results; the Agg backend, no display needed."""
-import numpy as np
 
 
 def _plt():

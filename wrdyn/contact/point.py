@@ -15,7 +15,6 @@ from .fastsim import check_creepage
 from .kalker_coefficients import table
 from .kp_kernels import R_ROWS, W_ROWS
 from .result import ContactResult
-from .switch_kernels import NE_SIZE
 
 MODELS = {"auto": 0, "hertz-fastsim": 1, "kp": 2, "exact": 3}
 MODEL_NAMES = {1: "hertz-fastsim", 2: "kp", 3: "exact"}

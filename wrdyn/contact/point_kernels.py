@@ -29,7 +29,7 @@ from .fastsim_kernels import BOUND_PARABOLIC, fastsim
 from .hertz_kernels import HZ_AX, HZ_BY, HZ_P0, HZ_PEN, hertz
 from .kalker_coefficients import kalker_cij
 from .kp_kernels import R_ROWS, W_ROWS, kp
-from .switch_kernels import EXACT, HERTZ_FASTSIM, KP, NE_OK, NE_VALUE, NE_YL, NE_YR, \
+from .switch_kernels import HERTZ_FASTSIM, KP, NE_OK, NE_VALUE, NE_YL, NE_YR, \
     NE_AMIN, NE_SIZE, nonellipticity, select
 
 (PO_FN, PO_FX, PO_FY, PO_MZ, PO_PEN, PO_AREA, PO_PMAX, PO_MODEL, PO_PARTNER, PO_WEIGHT,

@@ -13,7 +13,7 @@ import math
 from ..kernels import kernel
 from ..kernels.status import BAD_INPUT, NO_CONTACT, OK
 from ..geometry.creepage_kernels import kinematic_creepage
-from ..geometry.kernels import PT_A, PT_B, PT_GAP, PT_NY, PT_NZ, PT_SIZE, PT_X, PT_Y, PT_Z, \
+from ..geometry.kernels import PT_A, PT_B, PT_GAP, PT_NY, PT_NZ, PT_X, PT_Y, PT_Z, \
     contact_points, solve_roll
 from .hertz_kernels import HZ_PEN, hertz
 from .point_kernels import PO_FN, PO_FX, PO_FY, PO_MZ, PO_SIZE, PO_STATUS, solve_point

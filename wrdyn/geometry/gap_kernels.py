@@ -146,7 +146,6 @@ def gap_grid(kind, pt, dy_ws, yaw, roll, zc, wbp, wc, rbp, rc, r0, eta0,
     O1 = pt[PT_Y]
     value_d1_d2(rbp, rc, O1, t3)
     O2 = t3[0]
-    Pz = O2 + pt[PT_GAP]     # the wheel's trace point sits the trace gap above O
     x0c = -(nx - 1) * 0.5 * dx
     y0c = -(ny - 1) * 0.5 * dyg + y_off
     if kind == GAP_ELLIPTIC:

@@ -6,6 +6,8 @@ arrays, computed once per size). 2-D transforms run over rows, then columns (thr
 column buffer).
 """
 
+import math
+
 import numpy as np
 
 from . import kernel
@@ -20,12 +22,36 @@ def plan(n):
     """(bitrev[n] int64, twiddle[n//2] complex128) for transforms of length n (power of 2)."""
     if n & (n - 1):
         raise ValueError(f"FFT length must be a power of two, got {n}")
-    bits = max(n.bit_length() - 1, 0)
     rev = np.zeros(n, dtype=np.int64)
-    for i in range(n):
-        rev[i] = int(format(i, f"0{bits}b")[::-1], 2) if bits else 0
-    tw = np.exp(-2j * np.pi * np.arange(max(n // 2, 1)) / n)
+    tw = np.zeros(max(n // 2, 1), dtype=np.complex128)
+    plan_into(n, rev, tw)
     return rev, tw
+
+
+@kernel
+def plan_into(n, rev, tw):
+    """Fill rev[n] (bit reversal) and tw[n // 2] (twiddles exp(-2 pi i k / n)) in njit code."""
+    bits = 0
+    while (1 << bits) < n:
+        bits += 1
+    for i in range(n):
+        r = 0
+        v = i
+        for _ in range(bits):
+            r = (r << 1) | (v & 1)
+            v >>= 1
+        rev[i] = r
+    for k in range(max(n // 2, 1)):
+        tw[k] = complex(math.cos(-2.0 * math.pi * k / n), math.sin(-2.0 * math.pi * k / n))
+
+
+@kernel
+def next_pow2_k(n):
+    """next_pow2 for njit code."""
+    p = 1
+    while p < n:
+        p <<= 1
+    return p
 
 
 @kernel

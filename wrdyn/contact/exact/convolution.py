@@ -67,10 +67,13 @@ def conv_direct(q, k, out, add):
                     out[i, j] += k[a, j - jy + ny - 1] * v
 
 
+FFT_MIN = 256     # grid elements from which influence products go by FFT
+
+
 def use_fft(nx, ny):
     """Route by measured cost (benchmarks/bench_exact.py): the real-input FFT beats direct sums
     from 16 x 16 elements on (0.42 vs 0.63 ms per normal solve there, 1.9 vs 3.1 ms at 24^2)."""
-    return nx * ny >= 256
+    return nx * ny >= FFT_MIN
 
 
 @kernel

@@ -15,10 +15,10 @@ import math
 import numpy as np
 
 from ...kernels import kernel
-from ...kernels.fft import fft2
-from ...kernels.status import BAD_INPUT, NO_CONTACT, OK
+from ...kernels.fft import fft2, next_pow2, next_pow2_k, plan_into
+from ...kernels.status import BAD_INPUT, NO_CONTACT
 from ..kalker_coefficients import kalker_cij, table
-from .convolution import place_kernel, use_fft
+from .convolution import FFT_MIN, place_kernel
 from .influence import build_kernels
 from .normal import dense_matrix, polonsky_keer
 from .steady_rolling import DENSE_MAX, build_operator, difference_kernels, steady_rolling_dense
@@ -29,18 +29,13 @@ EX_SIZE = 12
 GMRES_M = 40
 DENSE_NORMAL_MAX = 450    # grid elements: dense normal influence matrix below this (measured:
                           # faster than direct sums at 16^2 and 20^2, slower from 24^2)
-FFT_MIN = 256             # grid elements from which products go by FFT (convolution.use_fft)
-
-
-def _pow2(n):
-    return 1 << max(int(n - 1).bit_length(), 0)
 
 
 def workspace(nx_max, ny_max):
     """Arrays for :func:`exact_solve` on grids up to nx_max x ny_max (a tuple; reusable)."""
     nx_max, ny_max = int(nx_max), int(ny_max)
     nk = (2 * nx_max + 1) * (2 * ny_max - 1)
-    p0, p1 = _pow2(2 * nx_max), _pow2(2 * ny_max)
+    p0, p1 = next_pow2(2 * nx_max), next_pow2(2 * ny_max)
     pm = max(p0, p1)
     n = nx_max * ny_max
     cap = n
@@ -71,30 +66,6 @@ def workspace(nx_max, ny_max):
 
 
 @kernel
-def _fft_plan(n, rev, tw):
-    bits = 0
-    while (1 << bits) < n:
-        bits += 1
-    for i in range(n):
-        r = 0
-        v = i
-        for _ in range(bits):
-            r = (r << 1) | (v & 1)
-            v >>= 1
-        rev[i] = r
-    for k in range(max(n // 2, 1)):
-        tw[k] = complex(math.cos(-2.0 * math.pi * k / n), math.sin(-2.0 * math.pi * k / n))
-
-
-@kernel
-def _pow2_k(n):
-    p = 1
-    while p < n:
-        p <<= 1
-    return p
-
-
-@kernel
 def _setup(nx, ny, dx, dy, G, nu, ws):
     """Build kernels, transforms, plan and the dense normal matrix unless already built."""
     key = ws[0]
@@ -108,14 +79,14 @@ def _setup(nx, ny, dx, dy, G, nu, ws):
     kyy = kb[2][:nk].reshape((2 * nx + 1, 2 * ny - 1))
     kxy = kb[3][:nk].reshape((2 * nx + 1, 2 * ny - 1))
     build_kernels(nx, ny, dx, dy, G, nu, kzz, kxx, kyy, kxy)
-    p0 = _pow2_k(2 * nx)
-    p1 = _pow2_k(2 * ny)
+    p0 = next_pow2_k(2 * nx)
+    p1 = next_pow2_k(2 * ny)
     rev0 = ws[4][0][:p0]
     rev1 = ws[4][1][:p1]
     tw0 = ws[5][0][:max(p0 // 2, 1)]
     tw1 = ws[5][1][:max(p1 // 2, 1)]
-    _fft_plan(p0, rev0, tw0)
-    _fft_plan(p1, rev1, tw1)
+    plan_into(p0, rev0, tw0)
+    plan_into(p1, rev1, tw1)
     col = ws[7][:p0]
     for m in range(4):
         kh = ws[2][m][:p0 * p1].reshape((p0, p1))
@@ -151,8 +122,8 @@ def exact_solve(gap, dx, dy, G, nu, force_mode, target, xi, eta, phi, mu, normal
         return BAD_INPUT
     _setup(nx, ny, dx, dy, G, nu, ws)
     nk = (2 * nx + 1) * (2 * ny - 1)
-    p0 = _pow2_k(2 * nx)
-    p1 = _pow2_k(2 * ny)
+    p0 = next_pow2_k(2 * nx)
+    p1 = next_pow2_k(2 * ny)
     kzz = ws[1][0][:nk].reshape((2 * nx + 1, 2 * ny - 1))
     kxx = ws[1][1][:nk].reshape((2 * nx + 1, 2 * ny - 1))
     kyy = ws[1][2][:nk].reshape((2 * nx + 1, 2 * ny - 1))
