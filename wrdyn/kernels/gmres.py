@@ -3,9 +3,16 @@
 of the least-squares problem, and the solution update. Vectors have length n <= V.shape[1]."""
 import math
 
-import numpy as np
-
 from . import kernel
+
+
+@kernel
+def vdot(a, b, n):
+    """sum a[:n] b[:n] by a plain loop (no BLAS: the kernels must link without it, FMU)."""
+    s = 0.0
+    for t in range(n):
+        s += a[t] * b[t]
+    return s
 
 
 @kernel
@@ -15,11 +22,11 @@ def arnoldi_step(w, V, H, jj, n):
     wn = w[:n]
     for k in range(jj + 1):
         vk = V[k, :n]
-        hk = np.dot(wn, vk)
+        hk = vdot(wn, vk, n)
         H[k, jj] = hk
         for t in range(n):
             w[t] -= hk * vk[t]
-    hk = math.sqrt(np.dot(wn, wn))
+    hk = math.sqrt(vdot(wn, wn, n))
     H[jj + 1, jj] = hk
     if hk > 0.0:
         for t in range(n):

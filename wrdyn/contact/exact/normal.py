@@ -11,9 +11,9 @@ corrections to the CG step are sparse (projections onto p >= 0, overlap points),
 ``u`` is updated as ``u - tau A t + A c`` with the sparse c summed directly.
 """
 
-import numpy as np
 
 from ...kernels import kernel
+from ...kernels.linalg import matvec_t
 from .convolution import conv_direct, conv_fft_real
 
 from ...kernels.status import NO_CONTACT, NOT_CONVERGED, OK
@@ -23,8 +23,8 @@ from ...kernels.status import NO_CONTACT, NOT_CONVERGED, OK
 def _product(q, k, khat, rev0, tw0, rev1, tw1, buf, col, out, fft, dense, row):
     nx, ny = q.shape
     n = nx * ny
-    if dense.shape[0] == n:          # small grids: the dense influence matrix, BLAS product
-        np.dot(dense, q.reshape(n), out.reshape(n))
+    if dense.shape[0] == n:          # small grids: the dense (symmetric) influence matrix
+        matvec_t(dense, q.reshape(n), out.reshape(n), n)
     elif fft:                        # real-input FFT route (half the work of the complex one)
         conv_fft_real(q, khat, rev0, tw0, rev1, tw1, buf, col, row, out)
     else:
@@ -34,7 +34,7 @@ def _product(q, k, khat, rev0, tw0, rev1, tw1, buf, col, out, fft, dense, row):
 @kernel
 def dense_matrix(k, nx, ny, out):
     """out[(i, j), (a, b)] = k[i - a + nx, j - b + ny - 1]: the normal influence matrix of a
-    small grid (row-major element order), for BLAS products."""
+    small grid (row-major element order; symmetric), for the loop products."""
     for i in range(nx):
         for j in range(ny):
             r = i * ny + j

@@ -1,11 +1,11 @@
 """njit kernel: steady rolling (the problem is stated in :mod:`tangential`).
 
 The operator ``T = D A`` over the contact area is applied either as a dense matrix (at most
-``DENSE_MAX`` contact elements: formed once, BLAS products, float32 for Krylov steps) or as the
+``DENSE_MAX`` contact elements: formed once, loop products (kernels.linalg), float32 for Krylov steps) or as the
 packed FFT product on the grid followed by the upstream differences (larger patches); the slip is
 ``s = w + T q``:
 
-* adhesion set H: GMRES on ``T_HH q_H = -(w + T q_S)_H`` (matrix products by BLAS),
+* adhesion set H: GMRES on ``T_HH q_H = -(w + T q_S)_H`` (dense or FFT products),
   right-preconditioned by the simplified theory (cumulative sums along the lines);
 * then every contact element solves its local Coulomb problem exactly from that slip
   (Jacobi-type, slip turns relaxed by 0.85; Gauss-Seidel with the slip kept exact oscillates):
@@ -18,9 +18,9 @@ packed FFT product on the grid followed by the upstream differences (larger patc
 """
 import math
 
-import numpy as np
 
 from ...kernels import kernel
+from ...kernels.linalg import matvec_t
 from ...kernels.gmres import arnoldi_step, finish_cycle, givens_update, start_cycle
 from .convolution import conv_fft_pair
 from .tangential import _local, prec_apply, prec_solve
@@ -44,7 +44,8 @@ def difference_kernels(nx, ny, hx, kxx, kyy, kxy, dxx, dyy, dxy):
 
 @kernel
 def build_operator(ci, cj, nc, nx, ny, dxx, dyy, dxy, T, T32):
-    """T[2a+c, 2b+d] = d_cd(I_a - J_b) over the nc contact elements, and its float32 copy."""
+    """The operator over the nc contact elements, stored TRANSPOSED for the loop products:
+    T[2b+d, 2a+c] = d_cd(I_a - J_b); and its float32 copy."""
     for a in range(nc):
         ia = ci[a] + nx
         ja = cj[a] + ny - 1
@@ -54,14 +55,14 @@ def build_operator(ci, cj, nc, nx, ny, dxx, dyy, dxy, T, T32):
             vxx = dxx[di, dj]
             vxy = dxy[di, dj]
             vyy = dyy[di, dj]
-            T[2 * a, 2 * b] = vxx
-            T[2 * a, 2 * b + 1] = vxy
-            T[2 * a + 1, 2 * b] = vxy
-            T[2 * a + 1, 2 * b + 1] = vyy
-            T32[2 * a, 2 * b] = vxx
-            T32[2 * a, 2 * b + 1] = vxy
-            T32[2 * a + 1, 2 * b] = vxy
-            T32[2 * a + 1, 2 * b + 1] = vyy
+            T[2 * b, 2 * a] = vxx
+            T[2 * b + 1, 2 * a] = vxy
+            T[2 * b, 2 * a + 1] = vxy
+            T[2 * b + 1, 2 * a + 1] = vyy
+            T32[2 * b, 2 * a] = vxx
+            T32[2 * b + 1, 2 * a] = vxy
+            T32[2 * b, 2 * a + 1] = vxy
+            T32[2 * b + 1, 2 * a + 1] = vyy
 
 
 @kernel
@@ -90,11 +91,11 @@ def _dot(T, T32, v, r, v32, r32, single, pk):
     elif single:
         for k in range(v.shape[0]):
             v32[k] = v[k]
-        np.dot(T32, v32, r32)
+        matvec_t(T32, v32, r32, v.shape[0])
         for k in range(v.shape[0]):
             r[k] = r32[k]
     else:
-        np.dot(T, v, r)
+        matvec_t(T, v, r, v.shape[0])
 
 
 @kernel
