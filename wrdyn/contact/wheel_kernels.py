@@ -83,16 +83,22 @@ def track_load(pt, sgn, dy_s, zc, fn, fx, fy, mz, out6):
 
 
 @kernel
-def solve_side(pts, n, sgn, pose, prof, kind, model, Q, creep, mu, mat, thr, dxy, resn,
-               tab_g, tab_v, ws, grids, grids2, fn, pout, wout):
-    """All points of one wheel under its vertical load Q [N] (split by :func:`load_split`),
-    creepages creep[n, 3]; per-point results pout[n, PO_SIZE], wheel totals wout[WH_SIZE]."""
+def solve_side(pts, n, sgn, pose, prof, kind, model, force_mode, Q, creep, mu, mat, thr, dxy,
+               resn, tab_g, tab_v, ws, grids, grids2, fn, pout, wout):
+    """All points of one wheel: under its vertical load Q [N] (force_mode; split by
+    :func:`load_split`), else each point pressed by its own interpenetration (the pose's
+    negative gap); creepages creep[n, 3]; per-point results pout[n, PO_SIZE], wheel totals
+    wout[WH_SIZE]. A wheel none of whose points touches has status NO_CONTACT."""
     for k in range(WH_SIZE):
         wout[k] = 0.0
     if n == 0:
         wout[WH_STATUS] = NO_CONTACT
         return NO_CONTACT
-    load_split(pts, n, Q, mat[0], ws[12][10:18], fn)
+    if force_mode:
+        load_split(pts, n, Q, mat[0], ws[12][10:18], fn)
+    else:
+        for i in range(n):
+            fn[i] = 1.0 if pts[i, PT_GAP] < 0.0 else 0.0
     six = ws[11][56:62]
     st = OK
     for i in range(n):
@@ -101,9 +107,10 @@ def solve_side(pts, n, sgn, pose, prof, kind, model, Q, creep, mu, mat, thr, dxy
                 pout[i, k] = 0.0
             pout[i, PO_STATUS] = NO_CONTACT
             continue
-        s = solve_point(pts[i], pose, prof, kind, model, True, fn[i], creep[i, 0], creep[i, 1],
-                        creep[i, 2], mu, mat, thr, dxy, resn, tab_g, tab_v, ws, grids, grids2,
-                        pout[i])
+        load = fn[i] if force_mode else 0.0
+        s = solve_point(pts[i], pose, prof, kind, model, force_mode, load, creep[i, 0],
+                        creep[i, 1], creep[i, 2], mu, mat, thr, dxy, resn, tab_g, tab_v, ws, grids,
+                        grids2, pout[i])
         if s != OK:
             st = max(st, s)
             if s == BAD_INPUT:
@@ -114,6 +121,8 @@ def solve_side(pts, n, sgn, pose, prof, kind, model, Q, creep, mu, mat, thr, dxy
             wout[k] += six[k]
         wout[WH_FN] += pout[i, PO_FN]
     wout[WH_NPTS] = n
+    if wout[WH_FN] == 0.0 and st == OK:
+        st = NO_CONTACT
     wout[WH_STATUS] = st
     return st
 
@@ -155,7 +164,7 @@ def batch(dys, yaws, vel, loads, models, kind, mu, mat, thr, dxy, resn, prof, ma
             pose[2] = sgn * roll
             pose[3] = zc
             for m in range(models.shape[0]):
-                s = solve_side(pts, n, sgn, pose, prof, kind, models[m], loads[p, side], creep,
+                s = solve_side(pts, n, sgn, pose, prof, kind, models[m], True, loads[p, side], creep,
                                mu, mat, thr, dxy, resn, tab_g, tab_v, ws, grids, grids2, fn,
                                pout[p, m, side], wout[p, m, side])
                 worst = max(worst, s)

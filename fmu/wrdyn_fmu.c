@@ -1,0 +1,350 @@
+/* FMI 2.0 wrapper (Co-Simulation and Model Exchange, no continuous states) around the wrdyn
+ * contact kernel compiled from numba's LLVM IR (wrdyn_step, see wrdyn/fmu/build.py).
+ *
+ * One instance = its input, parameter and output vectors and one memory block (the kernel's
+ * data and workspace, initialised from resources/wrdyn_image.bin). Outputs are recomputed
+ * lazily when an input or parameter changed. Bad input -> fmi2Error with a logged message;
+ * no contact -> zero forces, status 2, fmi2OK.
+ * wrdyn_config.h (generated at build time) defines N_IN, N_PAR, N_RPAR, N_OUT, N_ROUT, NMEM,
+ * WRDYN_GUID, the start values and the value references.
+ */
+#include <math.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "fmi2Functions.h"
+#include "wrdyn_config.h"
+
+extern long long wrdyn_step(double *inp, double *par, double *out, double *mem);
+
+typedef struct {
+    double inp[N_IN], par[N_PAR], out[N_OUT];
+    double *mem;
+    int dirty;
+    int status;
+    double time;
+    fmi2CallbackFunctions cb;
+    char name[128];
+    int logging;
+} Instance;
+
+typedef struct {          /* what an FMU state holds: the vectors (the block is scratch) */
+    double inp[N_IN], par[N_PAR], out[N_OUT];
+    int dirty, status;
+    double time;
+} State;
+
+static const char *STATUS_TEXT[] = {"ok", "not converged", "no contact", "bad input",
+                                    "patch at grid edge"};
+
+static void logmsg(Instance *c, fmi2Status st, const char *cat, const char *fmt, ...) {
+    char buf[512];
+    va_list ap;
+    if (!c || !c->cb.logger) return;
+    va_start(ap, fmt);
+    vsnprintf(buf, sizeof buf, fmt, ap);
+    va_end(ap);
+    c->cb.logger(c->cb.componentEnvironment, c->name, st, cat, "%s", buf);
+}
+
+static fmi2Status compute(Instance *c) {
+    long long st;
+    if (!c->dirty) return c->status == 3 ? fmi2Error : fmi2OK;
+    st = wrdyn_step(c->inp, c->par, c->out, c->mem);
+    c->dirty = 0;
+    c->status = (int)st;
+    if (st == 3) {
+        int k;
+        for (k = 0; k < N_IN; k++)
+            if (!isfinite(c->inp[k])) {
+                logmsg(c, fmi2Error, "logStatusError", "input %s is %g: inputs must be finite",
+                       IN_NAMES[k], c->inp[k]);
+                return fmi2Error;
+            }
+        logmsg(c, fmi2Error, "logStatusError",
+               "bad input: check loads > 0 (normal_mode 0), ws.vx > 0, |ws.yaw| <= 0.2 rad, "
+               "mu > 0, E > 0, 0 <= nu < 0.5, dx >= 0, model 0-3, gap 0-2, normal_mode 0-1 "
+               "(load.left %g, load.right %g, ws.vx %g, mu %g)", c->inp[IN_LOAD_LEFT],
+               c->inp[IN_LOAD_RIGHT], c->inp[IN_VX], c->par[0]);
+        return fmi2Error;
+    }
+    if (st != 0 && c->logging)
+        logmsg(c, fmi2OK, "logStatusWarning", "kernel status %lld (%s)", st,
+               st >= 0 && st <= 4 ? STATUS_TEXT[st] : "?");
+    return fmi2OK;
+}
+
+static int load_image(Instance *c, const char *resource_uri) {
+    char path[4096];
+    const char *p = resource_uri;
+    FILE *f;
+    size_t got;
+    if (!p) return 0;
+    if (strncmp(p, "file://", 7) == 0) p += 7;
+    if (strncmp(p, "localhost/", 10) == 0) p += 9;
+    snprintf(path, sizeof path, "%s%swrdyn_image.bin", p, p[strlen(p) - 1] == '/' ? "" : "/");
+    f = fopen(path, "rb");
+    if (!f) {
+        logmsg(c, fmi2Error, "logStatusError", "cannot open %s", path);
+        return 0;
+    }
+    got = fread(c->mem, sizeof(double), NMEM, f);
+    fclose(f);
+    if (got != NMEM) {
+        logmsg(c, fmi2Error, "logStatusError", "%s holds %zu of %d values", path, got, NMEM);
+        return 0;
+    }
+    return 1;
+}
+
+static void set_defaults(Instance *c) {
+    memcpy(c->inp, IN_START, sizeof c->inp);
+    memcpy(c->par, PAR_START, sizeof c->par);
+    memset(c->out, 0, sizeof c->out);
+    c->dirty = 1;
+    c->status = 0;
+    c->time = 0.0;
+}
+
+const char *fmi2GetTypesPlatform(void) { return fmi2TypesPlatform; }
+const char *fmi2GetVersion(void) { return fmi2Version; }
+
+fmi2Status fmi2SetDebugLogging(fmi2Component c, fmi2Boolean on, size_t n, const fmi2String cats[]) {
+    (void)n; (void)cats;
+    ((Instance *)c)->logging = on;
+    return fmi2OK;
+}
+
+fmi2Component fmi2Instantiate(fmi2String name, fmi2Type type, fmi2String guid,
+                              fmi2String resources, const fmi2CallbackFunctions *cb,
+                              fmi2Boolean visible, fmi2Boolean logging) {
+    Instance *c;
+    (void)type; (void)visible;
+    if (!cb || !cb->logger) return NULL;
+    if (!guid || strcmp(guid, WRDYN_GUID) != 0) {
+        cb->logger(cb->componentEnvironment, name, fmi2Error, "logStatusError",
+                   "GUID %s does not match this binary (%s)", guid ? guid : "(null)", WRDYN_GUID);
+        return NULL;
+    }
+    c = (Instance *)calloc(1, sizeof(Instance));
+    if (!c) return NULL;
+    c->mem = (double *)malloc(sizeof(double) * (size_t)NMEM);
+    if (!c->mem) { free(c); return NULL; }
+    c->cb = *cb;
+    c->logging = logging;
+    snprintf(c->name, sizeof c->name, "%s", name ? name : "wrdyn");
+    if (!load_image(c, resources)) { free(c->mem); free(c); return NULL; }
+    set_defaults(c);
+    return c;
+}
+
+void fmi2FreeInstance(fmi2Component c) {
+    Instance *s = (Instance *)c;
+    if (!s) return;
+    free(s->mem);
+    free(s);
+}
+
+fmi2Status fmi2SetupExperiment(fmi2Component c, fmi2Boolean tol_def, fmi2Real tol, fmi2Real t0,
+                               fmi2Boolean stop_def, fmi2Real stop) {
+    (void)tol_def; (void)tol; (void)stop_def; (void)stop;
+    ((Instance *)c)->time = t0;
+    return fmi2OK;
+}
+fmi2Status fmi2EnterInitializationMode(fmi2Component c) { (void)c; return fmi2OK; }
+fmi2Status fmi2ExitInitializationMode(fmi2Component c) { return compute((Instance *)c); }
+fmi2Status fmi2Terminate(fmi2Component c) { (void)c; return fmi2OK; }
+fmi2Status fmi2Reset(fmi2Component c) { set_defaults((Instance *)c); return fmi2OK; }
+
+fmi2Status fmi2GetReal(fmi2Component c, const fmi2ValueReference vr[], size_t n, fmi2Real v[]) {
+    Instance *s = (Instance *)c;
+    size_t k;
+    fmi2Status st = compute(s);
+    for (k = 0; k < n; k++) {
+        fmi2ValueReference r = vr[k];
+        if (r < N_IN) v[k] = s->inp[r];
+        else if (r < N_IN + N_RPAR) v[k] = s->par[r - N_IN];
+        else if (r < N_IN + N_RPAR + N_ROUT) v[k] = s->out[r - N_IN - N_RPAR];
+        else { logmsg(s, fmi2Error, "logStatusError", "no Real value reference %u", r); return fmi2Error; }
+    }
+    return st;
+}
+
+fmi2Status fmi2GetInteger(fmi2Component c, const fmi2ValueReference vr[], size_t n, fmi2Integer v[]) {
+    Instance *s = (Instance *)c;
+    size_t k;
+    fmi2Status st = compute(s);
+    for (k = 0; k < n; k++) {
+        fmi2ValueReference r = vr[k];
+        if (r < N_PAR - N_RPAR) v[k] = (fmi2Integer)s->par[N_RPAR + r];
+        else if (r < N_PAR - N_RPAR + N_OUT - N_ROUT) v[k] = (fmi2Integer)s->out[N_ROUT + r - (N_PAR - N_RPAR)];
+        else { logmsg(s, fmi2Error, "logStatusError", "no Integer value reference %u", r); return fmi2Error; }
+    }
+    return st;
+}
+
+fmi2Status fmi2GetBoolean(fmi2Component c, const fmi2ValueReference vr[], size_t n, fmi2Boolean v[]) {
+    (void)vr; (void)v;
+    return n ? (logmsg((Instance *)c, fmi2Error, "logStatusError", "no Boolean variables"), fmi2Error) : fmi2OK;
+}
+fmi2Status fmi2GetString(fmi2Component c, const fmi2ValueReference vr[], size_t n, fmi2String v[]) {
+    (void)vr; (void)v;
+    return n ? (logmsg((Instance *)c, fmi2Error, "logStatusError", "no String variables"), fmi2Error) : fmi2OK;
+}
+
+fmi2Status fmi2SetReal(fmi2Component c, const fmi2ValueReference vr[], size_t n, const fmi2Real v[]) {
+    Instance *s = (Instance *)c;
+    size_t k;
+    for (k = 0; k < n; k++) {
+        fmi2ValueReference r = vr[k];
+        if (r < N_IN) s->inp[r] = v[k];
+        else if (r < N_IN + N_RPAR) s->par[r - N_IN] = v[k];
+        else { logmsg(s, fmi2Error, "logStatusError", "Real value reference %u cannot be set", r); return fmi2Error; }
+    }
+    s->dirty = 1;
+    return fmi2OK;
+}
+
+fmi2Status fmi2SetInteger(fmi2Component c, const fmi2ValueReference vr[], size_t n, const fmi2Integer v[]) {
+    Instance *s = (Instance *)c;
+    size_t k;
+    for (k = 0; k < n; k++) {
+        if (vr[k] < N_PAR - N_RPAR) s->par[N_RPAR + vr[k]] = (double)v[k];
+        else { logmsg(s, fmi2Error, "logStatusError", "Integer value reference %u cannot be set", vr[k]); return fmi2Error; }
+    }
+    s->dirty = 1;
+    return fmi2OK;
+}
+
+fmi2Status fmi2SetBoolean(fmi2Component c, const fmi2ValueReference vr[], size_t n, const fmi2Boolean v[]) {
+    (void)vr; (void)v;
+    return n ? (logmsg((Instance *)c, fmi2Error, "logStatusError", "no Boolean variables"), fmi2Error) : fmi2OK;
+}
+fmi2Status fmi2SetString(fmi2Component c, const fmi2ValueReference vr[], size_t n, const fmi2String v[]) {
+    (void)vr; (void)v;
+    return n ? (logmsg((Instance *)c, fmi2Error, "logStatusError", "no String variables"), fmi2Error) : fmi2OK;
+}
+
+/* FMU state: the vectors; the memory block is scratch (its grid cache is rebuilt as needed) */
+fmi2Status fmi2GetFMUstate(fmi2Component c, fmi2FMUstate *state) {
+    Instance *s = (Instance *)c;
+    State *t = *state ? (State *)*state : (State *)malloc(sizeof(State));
+    if (!t) return fmi2Error;
+    memcpy(t->inp, s->inp, sizeof t->inp);
+    memcpy(t->par, s->par, sizeof t->par);
+    memcpy(t->out, s->out, sizeof t->out);
+    t->dirty = s->dirty;
+    t->status = s->status;
+    t->time = s->time;
+    *state = t;
+    return fmi2OK;
+}
+fmi2Status fmi2SetFMUstate(fmi2Component c, fmi2FMUstate state) {
+    Instance *s = (Instance *)c;
+    State *t = (State *)state;
+    if (!t) return fmi2Error;
+    memcpy(s->inp, t->inp, sizeof t->inp);
+    memcpy(s->par, t->par, sizeof t->par);
+    memcpy(s->out, t->out, sizeof t->out);
+    s->dirty = t->dirty;
+    s->status = t->status;
+    s->time = t->time;
+    return fmi2OK;
+}
+fmi2Status fmi2FreeFMUstate(fmi2Component c, fmi2FMUstate *state) {
+    (void)c;
+    if (state && *state) { free(*state); *state = NULL; }
+    return fmi2OK;
+}
+fmi2Status fmi2SerializedFMUstateSize(fmi2Component c, fmi2FMUstate state, size_t *size) {
+    (void)c; (void)state;
+    *size = sizeof(State);
+    return fmi2OK;
+}
+fmi2Status fmi2SerializeFMUstate(fmi2Component c, fmi2FMUstate state, fmi2Byte buf[], size_t size) {
+    (void)c;
+    if (size < sizeof(State) || !state) return fmi2Error;
+    memcpy(buf, state, sizeof(State));
+    return fmi2OK;
+}
+fmi2Status fmi2DeSerializeFMUstate(fmi2Component c, const fmi2Byte buf[], size_t size, fmi2FMUstate *state) {
+    State *t;
+    (void)c;
+    if (size < sizeof(State)) return fmi2Error;
+    t = (State *)malloc(sizeof(State));
+    if (!t) return fmi2Error;
+    memcpy(t, buf, sizeof(State));
+    *state = t;
+    return fmi2OK;
+}
+
+fmi2Status fmi2GetDirectionalDerivative(fmi2Component c, const fmi2ValueReference u[], size_t nu,
+                                        const fmi2ValueReference z[], size_t nz,
+                                        const fmi2Real dv[], fmi2Real dz[]) {
+    (void)u; (void)nu; (void)z; (void)nz; (void)dv; (void)dz;
+    logmsg((Instance *)c, fmi2Error, "logStatusError", "directional derivatives are not provided");
+    return fmi2Error;
+}
+
+/* Co-Simulation */
+fmi2Status fmi2SetRealInputDerivatives(fmi2Component c, const fmi2ValueReference vr[], size_t n,
+                                       const fmi2Integer order[], const fmi2Real v[]) {
+    (void)vr; (void)n; (void)order; (void)v;
+    logmsg((Instance *)c, fmi2Error, "logStatusError", "input derivatives are not supported");
+    return fmi2Error;
+}
+fmi2Status fmi2GetRealOutputDerivatives(fmi2Component c, const fmi2ValueReference vr[], size_t n,
+                                        const fmi2Integer order[], fmi2Real v[]) {
+    (void)vr; (void)n; (void)order; (void)v;
+    logmsg((Instance *)c, fmi2Error, "logStatusError", "output derivatives are not supported");
+    return fmi2Error;
+}
+fmi2Status fmi2DoStep(fmi2Component c, fmi2Real t, fmi2Real h, fmi2Boolean no_prior) {
+    Instance *s = (Instance *)c;
+    (void)no_prior;
+    s->time = t + h;
+    return compute(s);
+}
+fmi2Status fmi2CancelStep(fmi2Component c) { (void)c; return fmi2Error; }
+fmi2Status fmi2GetStatus(fmi2Component c, const fmi2StatusKind k, fmi2Status *v) { (void)c; (void)k; *v = fmi2OK; return fmi2OK; }
+fmi2Status fmi2GetRealStatus(fmi2Component c, const fmi2StatusKind k, fmi2Real *v) {
+    (void)k;
+    *v = ((Instance *)c)->time;
+    return fmi2OK;
+}
+fmi2Status fmi2GetIntegerStatus(fmi2Component c, const fmi2StatusKind k, fmi2Integer *v) { (void)c; (void)k; (void)v; return fmi2Discard; }
+fmi2Status fmi2GetBooleanStatus(fmi2Component c, const fmi2StatusKind k, fmi2Boolean *v) {
+    (void)c; (void)k;
+    *v = fmi2False;
+    return fmi2OK;
+}
+fmi2Status fmi2GetStringStatus(fmi2Component c, const fmi2StatusKind k, fmi2String *v) { (void)c; (void)k; (void)v; return fmi2Discard; }
+
+/* Model Exchange (no continuous states, no event indicators) */
+fmi2Status fmi2EnterEventMode(fmi2Component c) { (void)c; return fmi2OK; }
+fmi2Status fmi2NewDiscreteStates(fmi2Component c, fmi2EventInfo *e) {
+    (void)c;
+    e->newDiscreteStatesNeeded = fmi2False;
+    e->terminateSimulation = fmi2False;
+    e->nominalsOfContinuousStatesChanged = fmi2False;
+    e->valuesOfContinuousStatesChanged = fmi2False;
+    e->nextEventTimeDefined = fmi2False;
+    e->nextEventTime = 0.0;
+    return fmi2OK;
+}
+fmi2Status fmi2EnterContinuousTimeMode(fmi2Component c) { (void)c; return fmi2OK; }
+fmi2Status fmi2CompletedIntegratorStep(fmi2Component c, fmi2Boolean no_set, fmi2Boolean *enter,
+                                       fmi2Boolean *term) {
+    (void)c; (void)no_set;
+    *enter = fmi2False;
+    *term = fmi2False;
+    return fmi2OK;
+}
+fmi2Status fmi2SetTime(fmi2Component c, fmi2Real t) { ((Instance *)c)->time = t; return fmi2OK; }
+fmi2Status fmi2SetContinuousStates(fmi2Component c, const fmi2Real x[], size_t n) { (void)c; (void)x; return n ? fmi2Error : fmi2OK; }
+fmi2Status fmi2GetDerivatives(fmi2Component c, fmi2Real d[], size_t n) { (void)c; (void)d; return n ? fmi2Error : fmi2OK; }
+fmi2Status fmi2GetEventIndicators(fmi2Component c, fmi2Real e[], size_t n) { (void)c; (void)e; return n ? fmi2Error : fmi2OK; }
+fmi2Status fmi2GetContinuousStates(fmi2Component c, fmi2Real x[], size_t n) { (void)c; (void)x; return n ? fmi2Error : fmi2OK; }
+fmi2Status fmi2GetNominalsOfContinuousStates(fmi2Component c, fmi2Real x[], size_t n) { (void)c; (void)x; return n ? fmi2Error : fmi2OK; }

@@ -1,0 +1,188 @@
+"""The FMU: fmpy validation and simulation (CS and ME) against its in-process twin
+wrdyn.fmu.evaluate, a plain C host through dlopen, exported symbols, bad input, FMU state,
+several instances, DNV libcosim."""
+import shutil
+import subprocess
+
+import numpy as np
+import pytest
+
+fmpy = pytest.importorskip("fmpy")
+from fmpy.fmi1 import FMICallException  # noqa: E402
+from fmpy.fmi2 import FMU2Slave  # noqa: E402
+from fmpy.validation import validate_fmu  # noqa: E402
+
+from wrdyn.fmu import evaluate  # noqa: E402
+from wrdyn.fmu import variables as V  # noqa: E402
+from wrdyn.fmu.build import build  # noqa: E402
+from wrdyn.fmu.hosts import compile_c_host, extract, run_c_host  # noqa: E402
+
+pytestmark = pytest.mark.slow
+REAL_OUT = [n for n, *_ in V.OUTPUTS]
+INT_OUT = [n for n, _ in V.INTEGER_OUTPUTS]
+CASES = [({"ws.y": 0.003}, {"model": 0}),
+         ({"ws.y": 0.006, "ws.yaw": 0.01, "ws.vy": 0.1}, {"model": 2, "gap": 1}),
+         ({"ws.y": -0.002, "ws.yaw": -0.004, "load.left": 70e3}, {"model": 3, "mu": 0.3}),
+         ({"ws.y": 0.0, "ws.z": -1e-4}, {"model": 1, "normal_mode": 1})]
+
+
+@pytest.fixture(scope="module")
+def fmu(tmp_path_factory):
+    if shutil.which("gcc") is None:
+        pytest.skip("gcc is needed to link the FMU")
+    d = tmp_path_factory.mktemp("fmu")
+    path, facts = build(d)
+    return path, facts, d
+
+
+def unpacked(fmu):
+    path, _, d = fmu
+    return extract(path, d / "unpacked")
+
+
+def test_validates(fmu):
+    assert validate_fmu(str(fmu[0])) == []
+
+
+def test_no_python_in_the_binary(fmu):
+    so, _, _ = unpacked(fmu)
+    defined = subprocess.run(["nm", "-D", "--defined-only", str(so)], capture_output=True,
+                             text=True, check=True).stdout.split()
+    names = [t for t in defined if t.startswith(("fmi2", "Py", "NRT", "numba", "_Py"))]
+    assert names and all(n.startswith("fmi2") for n in names)
+    undefined = subprocess.run(["nm", "-D", "-u", str(so)], capture_output=True, text=True,
+                               check=True).stdout
+    for bad in ("Py", "NRT_", "numba", "cblas", "dgemv"):
+        assert bad not in undefined, bad
+    exported = [t for t in defined if t.startswith("fmi2")]
+    assert len(exported) >= 40              # the whole FMI 2.0 CS + ME API
+
+
+@pytest.mark.parametrize("kind", ["CoSimulation", "ModelExchange"])
+def test_simulate_equals_evaluate(fmu, kind):
+    for inputs, params in CASES:
+        ref = evaluate(inputs, params)
+        start = dict(inputs)
+        start.update(params)
+        r = fmpy.simulate_fmu(str(fmu[0]), fmi_type=kind, start_time=0.0, stop_time=0.002,
+                              output_interval=0.001, start_values=start,
+                              output=REAL_OUT + INT_OUT)
+        last = r[-1]
+        for name in REAL_OUT:
+            assert last[name] == pytest.approx(ref[name], rel=1e-12, abs=1e-9), (inputs, name)
+        for name in INT_OUT:
+            assert last[name] == ref[name], (inputs, name)
+
+
+def test_evaluate_is_physical():
+    """The twin is the same kernel as the Python API: loads carried, mirror symmetry."""
+    a = evaluate({"ws.y": 0.002, "ws.yaw": 0.003})
+    b = evaluate({"ws.y": -0.002, "ws.yaw": -0.003})
+    assert a["status"] == 0 and a["right.Fn"] > 0
+    for f in ("Fx", "Fz", "My", "Fn", "creep_x", "spin"):
+        assert a[f"right.{f}"] == pytest.approx(b[f"left.{f}"], rel=1e-9, abs=1e-9), f
+    for f in ("Fy", "Mx", "Mz", "y_contact"):
+        assert a[f"right.{f}"] == pytest.approx(-b[f"left.{f}"], rel=1e-9, abs=1e-9), f
+    assert evaluate({"ws.z": 1e-3}, {"normal_mode": 1})["status"] == 2    # lifted: no contact
+
+
+def test_c_host_dlopen_1e5_steps(fmu, tmp_path):
+    so, res, guid = unpacked(fmu)
+    exe = compile_c_host(tmp_path / "c_host")
+    rows, ns = run_c_host(exe, so, res, guid, 100_000, 1, 12_500)
+    assert len(rows) == 8 and ns > 0
+    for _, y, fx, fy, st in rows:
+        r = evaluate({"ws.y": y, "ws.yaw": 0.5 * y}, {"model": 1})
+        assert fx == pytest.approx(r["right.Fx"], rel=1e-12)
+        assert fy == pytest.approx(r["right.Fy"], rel=1e-12)
+        assert st == r["status"] == 0
+
+
+def _slave(fmu, name="a"):
+    so, res, guid = unpacked(fmu)
+    md = fmpy.read_model_description(str(fmu[0]))
+    s = FMU2Slave(guid=md.guid, unzipDirectory=str(so.parents[2]),
+                  modelIdentifier=md.coSimulation.modelIdentifier, instanceName=name)
+    s.instantiate()
+    s.setupExperiment(startTime=0.0)
+    s.enterInitializationMode()
+    s.exitInitializationMode()
+    vr = {v.name: v.valueReference for v in md.modelVariables}
+    return s, vr
+
+
+def test_bad_input_is_fmi2error_not_a_crash(fmu):
+    s, vr = _slave(fmu)
+    s.setReal([vr["ws.y"]], [float("nan")])
+    with pytest.raises(FMICallException):
+        s.doStep(0.0, 1e-3)
+    s.setReal([vr["ws.y"]], [0.0])
+    s.setReal([vr["load.left"]], [-1.0])
+    with pytest.raises(FMICallException):
+        s.doStep(0.0, 1e-3)
+    s.setReal([vr["load.left"]], [83.3e3])
+    s.doStep(0.0, 1e-3)                                # recovers
+    assert s.getInteger([vr["status"]])[0] == 0
+    s.setReal([vr["ws.z"]], [2e-3])
+    s.setInteger([vr["normal_mode"]], [1])
+    s.doStep(1e-3, 1e-3)                               # out of contact: ok, zero forces
+    assert s.getInteger([vr["status"]])[0] == 2
+    assert s.getReal([vr["right.Fz"], vr["left.Fn"]]) == [0.0, 0.0]
+    s.terminate()
+    s.freeInstance()
+
+
+def test_state_and_instances(fmu):
+    a, vr = _slave(fmu, "a")
+    b, _ = _slave(fmu, "b")
+    out = [vr["right.Fx"], vr["right.Fy"]]
+    a.setReal([vr["ws.y"]], [0.003])
+    b.setReal([vr["ws.y"], vr["mu"]], [0.003, 0.2])
+    a.doStep(0.0, 1e-3)
+    b.doStep(0.0, 1e-3)
+    fa, fb = a.getReal(out), b.getReal(out)
+    assert fa[0] == pytest.approx(evaluate({"ws.y": 0.003})["right.Fx"], rel=1e-12)
+    assert fb[0] == pytest.approx(evaluate({"ws.y": 0.003}, {"mu": 0.2})["right.Fx"], rel=1e-12)
+    assert abs(fa[0]) > abs(fb[0])
+    st = a.getFMUState()
+    blob = a.serializeFMUState(st)
+    a.setReal([vr["ws.y"]], [-0.003])
+    a.doStep(1e-3, 1e-3)
+    assert a.getReal(out) != fa
+    a.setFMUState(st)
+    assert a.getReal(out) == fa
+    a.setReal([vr["ws.y"]], [-0.003])
+    a.doStep(2e-3, 1e-3)
+    st2 = a.deSerializeFMUstate(blob)
+    a.setFMUState(st2)
+    assert a.getReal(out) == fa
+    a.freeFMUState(st)
+    a.freeFMUState(st2)
+    for s in (a, b):
+        s.terminate()
+        s.freeInstance()
+
+
+def test_libcosim_runs_it(fmu):
+    ce = pytest.importorskip("libcosimpy.CosimExecution")
+    from libcosimpy.CosimObserver import CosimObserver
+    from libcosimpy.CosimSlave import CosimLocalSlave
+    ex = ce.CosimExecution.from_step_size(step_size=int(1e6))       # 1 ms in ns
+    idx = ex.add_local_slave(CosimLocalSlave(fmu_path=str(fmu[0]), instance_name="wrdyn"))
+    obs = CosimObserver.create_last_value()
+    ex.add_observer(obs)
+    names = {v.name.decode(): v.reference for v in ex.slave_variables(idx)}
+    ex.real_initial_value(idx, names["ws.y"], 0.004)
+    assert ex.simulate_until(target_time=int(5e6))
+    got = obs.last_real_values(idx, [names["right.Fy"], names["left.Fz"]])
+    ref = evaluate({"ws.y": 0.004})
+    assert got[0] == pytest.approx(ref["right.Fy"], rel=1e-12)
+    assert got[1] == pytest.approx(ref["left.Fz"], rel=1e-12)
+
+
+def test_two_fmus_with_different_profiles_do_not_interfere(tmp_path):
+    r1 = evaluate({"ws.y": 0.003})
+    r2 = evaluate({"ws.y": 0.003}, wheel="S1002", rail="UIC60", back_to_back=1.360, radius=0.46)
+    assert r1["right.y_contact"] != r2["right.y_contact"]
+    assert evaluate({"ws.y": 0.003}) == r1
+    assert np.isfinite(r2["right.Fy"])

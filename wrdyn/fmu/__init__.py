@@ -1,0 +1,72 @@
+"""The contact kernel as an FMI 2.0 FMU (Co-Simulation and Model Exchange), and its twin.
+
+``wrdyn fmu build --out DIR`` writes ``DIR/wrdyn_contact.fmu`` (:func:`build`); the binary
+holds the compiled kernel and needs no Python. :func:`evaluate` runs the same compiled code
+in-process under the FMU's variable names.
+"""
+from functools import lru_cache
+
+import numpy as np
+
+from ..errors import WrdynError
+from ..kernels.status import STATUS_TEXT
+from . import variables as V
+
+BUILD_DEFAULTS = dict(wheel="S1002CN", rail="CN60", gauge=1.435, back_to_back=1.353,
+                      radius=0.43, inclination=1 / 40, gauge_height=0.014)
+
+
+def wheelset_from(options):
+    from ..geometry import Wheelset
+    o = dict(BUILD_DEFAULTS)
+    unknown = set(options) - set(o)
+    if unknown:
+        raise WrdynError(f"unknown build option(s) {sorted(unknown)}; known: {sorted(o)}")
+    o.update(options)
+    return Wheelset(o["wheel"], o["rail"], gauge=o["gauge"], back_to_back=o["back_to_back"],
+                    nominal_radius=o["radius"], rail_inclination=o["inclination"],
+                    gauge_height=o["gauge_height"])
+
+
+@lru_cache(maxsize=4)
+def _model(key):
+    from .layout import block_step_function, data, image, workspace
+    ws = wheelset_from(dict(key))
+    block, specs, template = image((data(ws), workspace()))
+    return block, specs, template, block_step_function(specs, template)
+
+
+def model(**build_options):
+    """(image block, layout specs, template, block_step) for the build options (cached)."""
+    return _model(tuple(sorted(build_options.items())))
+
+
+def default_vectors():
+    inp = np.array([v[3] for v in V.INPUTS])
+    par = np.array([v[3] for v in V.REAL_PARAMETERS] + [float(v[2]) for v in V.INTEGER_PARAMETERS])
+    return inp, par
+
+
+def evaluate(inputs=None, parameters=None, **build_options):
+    """Run the FMU's kernel in-process: inputs and parameters by FMU name (defaults as in the
+    model description); returns every output by name (SI; Integer outputs as int) and
+    ``status_text``. Bad input gives status 3 (the FMU answers fmi2Error there)."""
+    inp, par = default_vectors()
+    names_in = [v[0] for v in V.INPUTS]
+    names_par = [v[0] for v in V.REAL_PARAMETERS] + [v[0] for v in V.INTEGER_PARAMETERS]
+    for src, names, vec, what in ((inputs, names_in, inp, "input"),
+                                  (parameters, names_par, par, "parameter")):
+        for k, val in (src or {}).items():
+            if k not in names:
+                raise WrdynError(f"unknown {what} {k!r}; known: {', '.join(names)}")
+            vec[names.index(k)] = float(val)
+    block, specs, template, step = model(**build_options)
+    mem = block.copy()
+    out = np.zeros(V.N_OUT)
+    st = step(inp, par, out, mem)
+    res = {name: float(out[i]) for i, (name, _, _) in enumerate(V.OUTPUTS)}
+    n = len(V.OUTPUTS)
+    for j, (name, _) in enumerate(V.INTEGER_OUTPUTS):
+        res[name] = int(out[n + j])
+    res["status_text"] = STATUS_TEXT.get(int(st), str(st))
+    return res

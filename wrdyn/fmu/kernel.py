@@ -1,0 +1,118 @@
+"""njit kernel of one FMU evaluation: wheelset pose and velocities in, forces per wheel out.
+
+``fmu_step(inp, par, out, D, W)``: inp[N_IN], par[N_PAR], out[N_OUT] as in
+:mod:`wrdyn.fmu.variables`; D the data baked at build time (profiles' splines, Kalker's table,
+constants), W the workspace (:func:`wrdyn.fmu.layout.workspace`). No allocation, no raising:
+bad input returns BAD_INPUT (the wrapper answers fmi2Error), no contact is a result.
+"""
+import math
+
+from ..kernels import kernel
+from ..kernels.status import BAD_INPUT, NO_CONTACT, OK
+from ..geometry.creepage_kernels import kinematic_creepage
+from ..geometry.kernels import PT_GAP, PT_Y, contact_points, solve_roll
+from ..contact.point_kernels import PO_MODEL
+from ..contact.wheel_kernels import WH_FN, WH_SIZE, solve_side
+from .variables import INPUTS, OUTPUTS, REAL_PARAMETERS
+
+N_IN = len(INPUTS)
+N_RP = len(REAL_PARAMETERS)
+N_RO = len(OUTPUTS)
+C_R0, C_ETA0, C_MAXGAP, C_ZC0, C_BETA, C_SY, C_SZ = range(7)
+PER_WHEEL = N_RO // 2
+
+
+@kernel
+def _bad(inp, par):
+    for k in range(inp.shape[0]):
+        if not math.isfinite(inp[k]):
+            return True
+    for k in range(par.shape[0]):
+        if not math.isfinite(par[k]):
+            return True
+    return False
+
+
+@kernel
+def fmu_step(inp, par, out, D, W):
+    """One evaluation; returns the worst status of the two wheels (0 ok)."""
+    wbp, wc, rbp, rc, tab_g, tab_v, cst = D
+    geo, pts, creep, fn, pout, wout, r2, pose, mat, dxy, thr, resn, ws, grids, grids2 = W
+    for k in range(out.shape[0]):
+        out[k] = 0.0
+    nos = N_RO + 2
+    if _bad(inp, par):
+        out[nos] = BAD_INPUT
+        return BAD_INPUT
+    dy, yaw, z, roll_in, vx, vy, vyaw, vz, vroll, omega, q_left, q_right = (
+        inp[0], inp[1], inp[2], inp[3], inp[4], inp[5], inp[6], inp[7], inp[8], inp[9],
+        inp[10], inp[11])
+    mu, E, nu, dx = par[0], par[1], par[2], par[3]
+    model = int(par[N_RP])
+    kind = int(par[N_RP + 1])
+    mode = int(par[N_RP + 2])
+    if (vx <= 0.0 or mu <= 0.0 or E <= 0.0 or nu < 0.0 or nu >= 0.5 or dx < 0.0
+            or abs(yaw) > 0.2 or model < 0 or model > 3 or kind < 0 or kind > 2
+            or mode < 0 or mode > 1 or (mode == 0 and (q_left <= 0.0 or q_right <= 0.0))):
+        out[nos] = BAD_INPUT
+        return BAD_INPUT
+    r0 = cst[C_R0]
+    eta0 = cst[C_ETA0]
+    if omega == 0.0:
+        omega = vx / r0
+    G = E / (2.0 * (1.0 + nu))
+    mat[0] = E / (2.0 * (1.0 - nu * nu))
+    mat[1] = G
+    mat[2] = nu
+    dxy[0] = dx
+    dxy[1] = dx
+    prof = (wbp, wc, rbp, rc, r0, eta0)
+    if mode == 0:
+        st = solve_roll(dy, yaw, wbp, wc, rbp, rc, r0, eta0, geo, r2)
+        if st != OK:
+            out[nos] = BAD_INPUT if st != NO_CONTACT else NO_CONTACT
+            return out[nos]
+        roll = r2[0]
+        zc = r2[1]
+    else:
+        roll = roll_in
+        zc = cst[C_ZC0] + z
+    worst = OK
+    for side in range(2):
+        sgn = -1.0 if side == 0 else 1.0
+        n = contact_points(sgn * dy, sgn * yaw, sgn * roll, zc, wbp, wc, rbp, rc, r0, eta0,
+                           cst[C_MAXGAP], geo, pts)
+        for i in range(n):
+            kinematic_creepage(pts[i], sgn * dy, sgn * yaw, sgn * roll, zc, vx, sgn * vy, vz,
+                               sgn * vroll, sgn * vyaw, omega, creep[i])
+        pose[0] = sgn * dy
+        pose[1] = sgn * yaw
+        pose[2] = sgn * roll
+        pose[3] = zc
+        q = q_left if side == 0 else q_right
+        st = solve_side(pts, n, sgn, pose, prof, kind, model, mode == 0, q, creep, mu, mat, thr,
+                        dxy, resn, tab_g, tab_v, ws, grids, grids2, fn, pout, wout)
+        if st != OK and st != NO_CONTACT:
+            worst = max(worst, st)
+        elif st == NO_CONTACT and worst == OK:
+            worst = NO_CONTACT
+        o = side * PER_WHEEL
+        for k in range(6):
+            out[o + k] = wout[k]
+        out[o + 6] = wout[WH_FN]
+        # the main point: smallest gap
+        best = -1
+        for i in range(n):
+            if best < 0 or pts[i, PT_GAP] < pts[best, PT_GAP]:
+                best = i
+        if best >= 0:
+            out[o + 7] = creep[best, 0]
+            out[o + 8] = creep[best, 1]
+            out[o + 9] = creep[best, 2]
+            # lateral position on the placed rail (track y of the point), physical side
+            out[o + 10] = sgn * pts[best, PT_Y]
+            out[N_RO + side] = pout[best, PO_MODEL]
+    out[nos] = worst
+    for k in range(WH_SIZE):
+        wout[k] = 0.0
+    return worst

@@ -1,0 +1,54 @@
+"""The FMU's variables: one list for the model description, the C wrapper's tables and
+:func:`wrdyn.fmu.evaluate` (value references are the positions in their array)."""
+
+# (name, unit, description, start) -- Real inputs, index = position in the input array
+INPUTS = [
+    ("ws.y", "m", "lateral shift of the wheelset from the track centre line (> 0 to the right)", 0.0),
+    ("ws.yaw", "rad", "yaw angle (> 0 anticlockwise seen from above)", 0.0),
+    ("ws.z", "m", "vertical displacement of the wheelset centre from its nominal height "
+                  "(normal_mode 1 only)", 0.0),
+    ("ws.roll", "rad", "roll angle (normal_mode 1 only; mode 0 finds it from the contact)", 0.0),
+    ("ws.vx", "m/s", "forward speed (the rolling speed the creepages are divided by)", 83.3),
+    ("ws.vy", "m/s", "lateral velocity", 0.0),
+    ("ws.vyaw", "rad/s", "yaw rate", 0.0),
+    ("ws.vz", "m/s", "vertical velocity", 0.0),
+    ("ws.vroll", "rad/s", "roll rate", 0.0),
+    ("ws.omega", "rad/s", "spin about the axle (0: free rolling, vx / nominal radius)", 0.0),
+    ("load.left", "N", "vertical load on the left wheel (normal_mode 0)", 83.3e3),
+    ("load.right", "N", "vertical load on the right wheel (normal_mode 0)", 83.3e3),
+]
+
+# Real parameters (tunable between steps), index = position in the parameter array
+REAL_PARAMETERS = [
+    ("mu", "1", "friction coefficient", 0.5),
+    ("E", "Pa", "Young's modulus of wheel and rail", 206e9),
+    ("nu", "1", "Poisson's ratio", 0.28),
+    ("dx", "m", "grid spacing of KP / exact (0: sized from the patch estimate)", 0.0),
+]
+# Integer parameters, stored after the Real ones in the same parameter array
+INTEGER_PARAMETERS = [
+    ("model", "contact model: 0 auto, 1 hertz-fastsim, 2 kp, 3 exact", 0),
+    ("gap", "gap of KP / exact: 0 elliptic, 1 nonelliptic, 2 asymmetric", 2),
+    ("normal_mode", "0: prescribed wheel loads, 1: normal force from penetration (ws.z, ws.roll)", 0),
+]
+
+WHEEL_REAL = [("Fx", "N"), ("Fy", "N"), ("Fz", "N"), ("Mx", "N.m"), ("My", "N.m"), ("Mz", "N.m"),
+              ("Fn", "N"), ("creep_x", "1"), ("creep_y", "1"), ("spin", "1/m"), ("y_contact", "m")]
+WHEEL_TEXT = {"Fx": "force from the rail on the wheelset, track x", "Fy": "force, track y",
+              "Fz": "force, track z", "Mx": "moment about the wheelset centre, track x",
+              "My": "moment, track y", "Mz": "moment, track z",
+              "Fn": "sum of the normal forces of the wheel's contact points",
+              "creep_x": "longitudinal creepage of the main contact point",
+              "creep_y": "lateral creepage of the main contact point",
+              "spin": "spin creepage of the main contact point",
+              "y_contact": "lateral position of the main contact point on the rail profile"}
+# Real outputs: left.* then right.*; Integer outputs: left.model, right.model, status
+OUTPUTS = [(f"{side}.{name}", unit, f"{side} wheel: {WHEEL_TEXT[name]}")
+           for side in ("left", "right") for name, unit in WHEEL_REAL]
+INTEGER_OUTPUTS = [("left.model", "model of the left main point: 1 hertz-fastsim, 2 kp, 3 exact"),
+                   ("right.model", "model of the right main point"),
+                   ("status", "0 ok, 1 not converged, 2 no contact, 3 bad input, 4 patch at grid edge")]
+
+N_IN = len(INPUTS)
+N_PAR = len(REAL_PARAMETERS) + len(INTEGER_PARAMETERS)
+N_OUT = len(OUTPUTS) + len(INTEGER_OUTPUTS)     # integer outputs stored as doubles at the end
