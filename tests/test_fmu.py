@@ -186,3 +186,16 @@ def test_two_fmus_with_different_profiles_do_not_interfere(tmp_path):
     assert r1["right.y_contact"] != r2["right.y_contact"]
     assert evaluate({"ws.y": 0.003}) == r1
     assert np.isfinite(r2["right.Fy"])
+
+
+def test_cli_build(tmp_path, capsys):
+    from wrdyn.cli import main
+    assert main(["fmu", "build", "--out", str(tmp_path), "--wheel", "S1002", "--rail", "UIC60",
+                 "--back-to-back", "1.360", "--radius", "0.46"]) == 0
+    text = capsys.readouterr().out
+    assert "wrdyn_contact.fmu" in text and "win64:" in text
+    md = fmpy.read_model_description(str(tmp_path / "wrdyn_contact.fmu"))
+    assert "S1002 on" in md.description and "0.46" in md.description
+    names = {v.name: v for v in md.modelVariables}
+    assert names["right.Fy"].unit == "N" and names["ws.omega"].unit == "rad/s"
+    assert names["status"].type == "Integer" and names["model"].causality == "parameter"

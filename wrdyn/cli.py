@@ -119,6 +119,8 @@ def build_parser():
     c.set_defaults(func=cmd_conicity)
     from .cli_contact import add_parser as add_contact
     add_contact(sub, _wheelset_args, _range_mm)
+    from .cli_fmu import add_parser as add_fmu
+    add_fmu(sub, _wheelset_args)
     return p
 
 
