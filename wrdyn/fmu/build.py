@@ -18,8 +18,6 @@ import zipfile
 from pathlib import Path
 from xml.sax.saxutils import escape
 
-import numpy as np
-
 from ..errors import WrdynError
 from . import variables as V
 
@@ -111,27 +109,23 @@ def _defaults():
 
 
 def model_description(guid, build_info):
-    vars_xml, vr = [], 0
     outputs = []
 
-    def real(name, causality, variability, unit, desc, start=None, initial=None):
-        attrs = f'name="{escape(name)}" valueReference="{{vr}}" causality="{causality}" ' \
+    def real(name, vr, causality, variability, unit, desc, start=None):
+        attrs = f'name="{escape(name)}" valueReference="{vr}" causality="{causality}" ' \
                 f'variability="{variability}" description="{escape(desc)}"'
-        if initial:
-            attrs += f' initial="{initial}"'
         s = f' start="{start!r}"' if start is not None else ""
         u = f' unit="{unit}"' if unit and unit != "1" else ""
         return f"    <ScalarVariable {attrs}>\n      <Real{u}{s}/>\n    </ScalarVariable>"
 
     entries = []
     for k, (n, u, d, s) in enumerate(V.INPUTS):
-        entries.append(real(n, "input", "continuous", u, d, float(s)).replace("{vr}", str(k)))
+        entries.append(real(n, k, "input", "continuous", u, d, float(s)))
     for k, (n, u, d, s) in enumerate(V.REAL_PARAMETERS):
-        entries.append(real(n, "parameter", "tunable", u, d, float(s)).replace(
-            "{vr}", str(V.N_IN + k)))
+        entries.append(real(n, V.N_IN + k, "parameter", "tunable", u, d, float(s)))
     base = V.N_IN + len(V.REAL_PARAMETERS)
     for k, (n, u, d) in enumerate(V.OUTPUTS):
-        entries.append(real(n, "output", "continuous", u, d).replace("{vr}", str(base + k)))
+        entries.append(real(n, base + k, "output", "continuous", u, d))
         outputs.append(len(entries))
     ni = len(V.INTEGER_PARAMETERS)
     for k, (n, d, s) in enumerate(V.INTEGER_PARAMETERS):
@@ -241,7 +235,6 @@ def _win64(ir, native, tmp, fmu_root, guid, block):
     compile_object(win_ir, native, tmp / "kernel_win.o", triple="x86_64-pc-windows-gnu")
     d = fmu_root / "binaries" / "win64"
     d.mkdir(parents=True)
-    (tmp / "exports.def").write_text("")
     run([cc, "-shared", "-O2", f"-I{fmi_headers()}", f"-I{tmp}", str(SOURCES / "wrdyn_fmu.c"),
          str(SOURCES / "numba_support.c"), str(tmp / "stubs.c"), str(tmp / "kernel_win.o"),
          "-o", str(d / f"{MODEL_ID}.dll"), "-lm"])

@@ -41,7 +41,7 @@ WHEEL_TEXT = {"Fx": "force from the rail on the wheelset, track x", "Fy": "force
               "creep_x": "longitudinal creepage of the main contact point",
               "creep_y": "lateral creepage of the main contact point",
               "spin": "spin creepage of the main contact point",
-              "y_contact": "lateral position of the main contact point on the rail profile"}
+              "y_contact": "lateral track position (y) of the main contact point"}
 # Real outputs: left.* then right.*; Integer outputs: left.model, right.model, status
 OUTPUTS = [(f"{side}.{name}", unit, f"{side} wheel: {WHEEL_TEXT[name]}")
            for side in ("left", "right") for name, unit in WHEEL_REAL]
