@@ -7,7 +7,7 @@ import pytest
 import wrdyn
 from wrdyn.cli import main
 from wrdyn.contact import point_kernels as pk
-from wrdyn.contact.point import AUTO_RESOLUTION, _cached_workspace, mat_array, thresholds
+from wrdyn.contact.point import AUTO_RESOLUTION, GRID_MAX, _cached_workspace, mat_array, thresholds
 
 MAT = wrdyn.Material(E=206e9, nu=0.28)
 MU = 0.5
@@ -135,7 +135,7 @@ def test_auto_reports_choice_and_blend_is_continuous(seed):
     # thresholds put this point exactly on t1: half Hertz-FASTSIM, half KP
     thr = thresholds()[0].copy()
     thr[0] = r.nonellipticity
-    ws, g, v, grids, grids2 = _cached_workspace(128, 128)
+    ws, g, v, grids, grids2 = _cached_workspace(GRID_MAX, GRID_MAX)
     cgp = p._geometry
     pose = np.array(cgp._side_pose("right") + (cgp.zc,))
     wsd = seed

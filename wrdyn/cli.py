@@ -121,6 +121,8 @@ def build_parser():
     add_contact(sub, _wheelset_args, _range_mm)
     from .cli_fmu import add_parser as add_fmu
     add_fmu(sub, _wheelset_args)
+    from .cli_paper import add_parser as add_paper
+    add_paper(sub)
     return p
 
 

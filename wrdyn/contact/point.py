@@ -21,7 +21,7 @@ MODEL_NAMES = {1: "hertz-fastsim", 2: "kp", 3: "exact"}
 GAPS = {"elliptic": 0, "nonelliptic": 1, "asymmetric": 2}
 GAP_NAMES = {v: k for k, v in GAPS.items()}
 STEEL = Material(E=206e9, nu=0.28)     # the seed's wheel and rail steel
-GRID_MAX = 128                         # cells per side of the KP / exact grids
+GRID_MAX = 192                         # cells per side of the KP / exact grids
 AUTO_RESOLUTION = (40, 28)             # cells per side (KP, exact) when dx is not given
 
 
