@@ -69,20 +69,22 @@ def _line(pt, roll, wbp, wc, rbp, rc, r0, half, line, t3):
 
 
 @kernel
+def _grid_views(grids, nx, ny):
+    """The NGRID output grids as [nx, ny] views of their rows."""
+    m = nx * ny
+    return (grids[0][:m].reshape((nx, ny)), grids[1][:m].reshape((nx, ny)),
+            grids[2][:m].reshape((nx, ny)), grids[3][:m].reshape((nx, ny)),
+            grids[4][:m].reshape((nx, ny)), grids[5][:m].reshape((nx, ny)),
+            grids[6][:m].reshape((nx, ny)), grids[7][:m].reshape((nx, ny)))
+
+
+@kernel
 def _run_fastsim(pt, fn, force_mode, load, gap0, xi, eta, phi, mu, e_star, G, nu, tab_g,
                  tab_v, hz, sc, grids, res):
     """Hertz + FASTSIM on the point's elliptic gap; res = Fn, Fx, Fy, Mz, pen, area, pmax,
     edge, nx, ny."""
     n = FASTSIM_N
-    m = n * n
-    X = grids[0][:m].reshape((n, n))
-    Y = grids[1][:m].reshape((n, n))
-    P = grids[2][:m].reshape((n, n))
-    PX = grids[3][:m].reshape((n, n))
-    PY = grids[4][:m].reshape((n, n))
-    SX = grids[5][:m].reshape((n, n))
-    SY = grids[6][:m].reshape((n, n))
-    ST = grids[7][:m].reshape((n, n))
+    X, Y, P, PX, PY, SX, SY, ST = _grid_views(grids, n, n)
     a = hz[HZ_AX]
     b = hz[HZ_BY]
     c3 = sc[0:3]
@@ -109,14 +111,7 @@ def _run_grid(model, kind, pt, pose, prof, force_mode, load, xi, eta, phi, mu, e
     dy_s, yaw_s, roll_s, zc = pose[0], pose[1], pose[2], pose[3]
     wbp, wc, rbp, rc, r0, eta0 = prof
     m = nx * ny
-    X = grids[0][:m].reshape((nx, ny))
-    Y = grids[1][:m].reshape((nx, ny))
-    P = grids[2][:m].reshape((nx, ny))
-    PX = grids[3][:m].reshape((nx, ny))
-    PY = grids[4][:m].reshape((nx, ny))
-    SX = grids[5][:m].reshape((nx, ny))
-    SY = grids[6][:m].reshape((nx, ny))
-    ST = grids[7][:m].reshape((nx, ny))
+    X, Y, P, PX, PY, SX, SY, ST = _grid_views(grids, nx, ny)
     gap = ws[1][:m].reshape((nx, ny))
     gap_grid(kind, pt, dy_s, yaw_s, roll_s, zc, wbp, wc, rbp, rc, r0, eta0, nx, ny, dx, dy,
              y_off, gap, ws[2])

@@ -126,46 +126,48 @@ def fig7(results, path):
     plt.close(fig)
 
 
-def fig8(results, path):
+def _per_shift(results, path, title, xlabel, ylabel, draw):
+    """One panel per tangential shift; draw(ax, dy) plots the lines."""
     plt = _plt()
     fig, axes = plt.subplots(1, len(C.TANG_DY_MM), figsize=(10, 3.4), squeeze=False)
     for ax, dy in zip(axes[0], C.TANG_DY_MM):
-        for k, r in enumerate(sorted(pick(results, "tangential", dy_mm=dy), key=lambda r: r["yaw_mrad"])):
-            if r["gap"] == "nonelliptic":
-                continue
-            ls = "--" if r["gap"] == "elliptic" else "-"
-            col = f"C{sorted(set(C.TANG_YAWS)).index(r['yaw_mrad'])}" if r["yaw_mrad"] in C.TANG_YAWS else "k"
-            ax.plot(r["x"] * 1e3, r["slip_line"], color=col, ls=ls,
-                    label=f"{r['gap']} {r['yaw_mrad']:g} mrad")
+        draw(ax, dy)
         ax.set_title(f"dy {dy:+d} mm")
-        ax.set_xlabel("x [mm] (y = 0)")
-        ax.set_ylabel("relative slip [-]")
+        ax.set_xlabel(xlabel)
+        ax.set_ylabel(ylabel)
     axes[0, 0].legend(fontsize=6)
-    fig.suptitle("Fig. 8: relative slip along y = 0")
+    fig.suptitle(title)
     fig.tight_layout()
     fig.savefig(path, dpi=100)
     plt.close(fig)
+
+
+def fig8(results, path):
+    yaws = sorted(set(C.TANG_YAWS))
+
+    def draw(ax, dy):
+        for r in sorted(pick(results, "tangential", dy_mm=dy), key=lambda r: r["yaw_mrad"]):
+            if r["gap"] == "nonelliptic":
+                continue
+            col = f"C{yaws.index(r['yaw_mrad'])}" if r["yaw_mrad"] in yaws else "k"
+            ax.plot(r["x"] * 1e3, r["slip_line"], color=col,
+                    ls="--" if r["gap"] == "elliptic" else "-",
+                    label=f"{r['gap']} {r['yaw_mrad']:g} mrad")
+    _per_shift(results, path, "Fig. 8: relative slip along y = 0", "x [mm] (y = 0)",
+               "relative slip [-]", draw)
 
 
 def fig9(results, path):
-    plt = _plt()
-    fig, axes = plt.subplots(1, len(C.TANG_DY_MM), figsize=(10, 3.4), squeeze=False)
     styles = {"elliptic": "--", "nonelliptic": "-.", "asymmetric": "-"}
-    for ax, dy in zip(axes[0], C.TANG_DY_MM):
+
+    def draw(ax, dy):
         for r in pick(results, "tangential", dy_mm=dy):
-            if r["yaw_mrad"] not in C.WEAR_YAWS:
-                continue
-            col = f"C{C.WEAR_YAWS.index(r['yaw_mrad'])}"
-            ax.plot(r["wear_y"] * 1e3, r["wear_depth"] * 1e9, color=col, ls=styles[r["gap"]],
-                    label=f"{r['gap']} {r['yaw_mrad']:g} mrad")
-        ax.set_title(f"dy {dy:+d} mm")
-        ax.set_xlabel("y [mm]")
-        ax.set_ylabel("wear depth per passage [nm]")
-    axes[0, 0].legend(fontsize=6)
-    fig.suptitle("Fig. 9: USFD wear distribution (300 km/h)")
-    fig.tight_layout()
-    fig.savefig(path, dpi=100)
-    plt.close(fig)
+            if r["yaw_mrad"] in C.WEAR_YAWS:
+                ax.plot(r["wear_y"] * 1e3, r["wear_depth"] * 1e9,
+                        color=f"C{C.WEAR_YAWS.index(r['yaw_mrad'])}", ls=styles[r["gap"]],
+                        label=f"{r['gap']} {r['yaw_mrad']:g} mrad")
+    _per_shift(results, path, "Fig. 9: USFD wear distribution (300 km/h)", "y [mm]",
+               "wear depth per passage [nm]", draw)
 
 
 def fig10(results, path):
