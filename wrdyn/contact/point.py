@@ -120,6 +120,9 @@ def solve_contact(point, normal_force=None, penetration=None, creepage=None, mu=
         creepage = point.creepage
     xi, eta, phi = check_creepage(creepage)
     dxy = grid_spacing(dx, dy)
+    if not (point.A > 0 and point.B > 0):
+        raise WrdynError(f"the point's curvatures must be positive (A={point.A!r}, B={point.B!r} "
+                         "1/m): a concave gap has no Hertz estimate to size the patch from")
     ws, g, v, grids, grids2 = _cached_workspace(GRID_MAX, GRID_MAX)
     cg = point._geometry
     pose = np.array(cg._side_pose(point.side) + (cg.zc,))
