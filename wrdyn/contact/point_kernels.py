@@ -223,43 +223,34 @@ def solve_point(pt, pose, prof, kind, model, force_mode, load, xi, eta, phi, mu,
         out[PO_MODEL] = max(model, 1)
         return NO_CONTACT
     delta = hz[HZ_PEN]
-    if model == HERTZ_FASTSIM:      # no grid, no switch: the line is not needed
-        res = ws[11][20:34]
-        st = _run_fastsim(pt, fn_est, force_mode, load, gap0, xi, eta, phi, mu, e_star, G, nu,
-                          tab_g, tab_v, hz, ws[12], grids, res)
-        for k in range(7):
-            out[k] = res[k]
-        out[PO_NE] = -1.0
-        out[PO_MODEL] = HERTZ_FASTSIM
-        out[PO_NX] = res[8]
-        out[PO_NY] = res[9]
-        return st
-    # lateral gap line and the measure
-    line = ws[10]
-    ne = ws[11][:NE_SIZE]
-    half = 3.0 * hz[HZ_BY]
-    for _ in range(5):
-        _line(pt, pose[2], prof[0], prof[1], prof[2], prof[3], prof[4], half, line, ws[2])
-        nonellipticity(line[0], line[1], line[2], NLINE, B, delta, ws[11][8:10], ne)
-        if ne[NE_OK] > 0.0:
-            break
-        half *= 2.0
-    out[PO_NE] = ne[NE_VALUE]
-    out[PO_ASYM] = ne[1]
-    out[PO_WIDTH] = ne[2]
-    out[PO_CURV] = ne[3]
     box = ws[11][12:15]
-    w = ne[NE_YR] - ne[NE_YL]
-    box[0] = ne[NE_YL] - 0.1 * w
-    box[1] = ne[NE_YR] + 0.1 * w
-    box[2] = 1.1 * math.sqrt(delta / ne[NE_AMIN])
     sel = ws[11][16:19]
-    if model == 0:
-        select(ne[NE_VALUE], thr, sel)
+    sel[0] = model
+    sel[1] = 0
+    sel[2] = 0.0
+    if model == HERTZ_FASTSIM:      # no grid, no switch: the line is not needed
+        out[PO_NE] = -1.0
     else:
-        sel[0] = model
-        sel[1] = 0
-        sel[2] = 0.0
+        # lateral gap line and the measure
+        line = ws[10]
+        ne = ws[11][:NE_SIZE]
+        half = 3.0 * hz[HZ_BY]
+        for _ in range(5):
+            _line(pt, pose[2], prof[0], prof[1], prof[2], prof[3], prof[4], half, line, ws[2])
+            nonellipticity(line[0], line[1], line[2], NLINE, B, delta, ws[11][8:10], ne)
+            if ne[NE_OK] > 0.0:
+                break
+            half *= 2.0
+        out[PO_NE] = ne[NE_VALUE]
+        out[PO_ASYM] = ne[1]
+        out[PO_WIDTH] = ne[2]
+        out[PO_CURV] = ne[3]
+        w = ne[NE_YR] - ne[NE_YL]
+        box[0] = ne[NE_YL] - 0.1 * w
+        box[1] = ne[NE_YR] + 0.1 * w
+        box[2] = 1.1 * math.sqrt(delta / ne[NE_AMIN])
+        if model == 0:
+            select(ne[NE_VALUE], thr, sel)
     m1 = int(sel[0])
     m2 = int(sel[1])
     # auto: KP on the nonelliptic gap even when the asymmetric one is asked for (seed 3.3.1:

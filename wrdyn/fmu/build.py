@@ -118,22 +118,21 @@ def model_description(guid, build_info):
         u = f' unit="{unit}"' if unit and unit != "1" else ""
         return f"    <ScalarVariable {attrs}>\n      <Real{u}{s}/>\n    </ScalarVariable>"
 
+    rv, iv = V.value_references()
     entries = []
-    for k, (n, u, d, s) in enumerate(V.INPUTS):
-        entries.append(real(n, k, "input", "continuous", u, d, float(s)))
-    for k, (n, u, d, s) in enumerate(V.REAL_PARAMETERS):
-        entries.append(real(n, V.N_IN + k, "parameter", "tunable", u, d, float(s)))
-    base = V.N_IN + len(V.REAL_PARAMETERS)
-    for k, (n, u, d) in enumerate(V.OUTPUTS):
-        entries.append(real(n, base + k, "output", "continuous", u, d))
+    for n, u, d, s in V.INPUTS:
+        entries.append(real(n, rv[n], "input", "continuous", u, d, float(s)))
+    for n, u, d, s in V.REAL_PARAMETERS:
+        entries.append(real(n, rv[n], "parameter", "tunable", u, d, float(s)))
+    for n, u, d in V.OUTPUTS:
+        entries.append(real(n, rv[n], "output", "continuous", u, d))
         outputs.append(len(entries))
-    ni = len(V.INTEGER_PARAMETERS)
-    for k, (n, d, s) in enumerate(V.INTEGER_PARAMETERS):
-        entries.append(f'    <ScalarVariable name="{n}" valueReference="{k}" causality="parameter" '
+    for n, d, s in V.INTEGER_PARAMETERS:
+        entries.append(f'    <ScalarVariable name="{n}" valueReference="{iv[n]}" causality="parameter" '
                        f'variability="tunable" description="{escape(d)}">\n'
                        f'      <Integer start="{int(s)}"/>\n    </ScalarVariable>')
-    for k, (n, d) in enumerate(V.INTEGER_OUTPUTS):
-        entries.append(f'    <ScalarVariable name="{n}" valueReference="{ni + k}" causality="output" '
+    for n, d in V.INTEGER_OUTPUTS:
+        entries.append(f'    <ScalarVariable name="{n}" valueReference="{iv[n]}" causality="output" '
                        f'variability="discrete" description="{escape(d)}">\n'
                        f'      <Integer/>\n    </ScalarVariable>')
         outputs.append(len(entries))

@@ -10,14 +10,9 @@ from .build import MODEL_ID, SOURCES, fmi_headers, run
 
 def value_refs():
     """Value references the C host needs, by the FMU's numbering."""
-    names = [n for n, *_ in V.INPUTS]
-    base = V.N_IN + len(V.REAL_PARAMETERS)
-    outs = [n for n, *_ in V.OUTPUTS]
-    ni = len(V.INTEGER_PARAMETERS)
-    return {"VR_Y": names.index("ws.y"), "VR_YAW": names.index("ws.yaw"),
-            "VR_FX": base + outs.index("right.Fx"), "VR_FY": base + outs.index("right.Fy"),
-            "VR_STATUS": ni + [n for n, _ in V.INTEGER_OUTPUTS].index("status"),
-            "VR_MODEL": [n for n, *_ in V.INTEGER_PARAMETERS].index("model")}
+    rv, iv = V.value_references()
+    return {"VR_Y": rv["ws.y"], "VR_YAW": rv["ws.yaw"], "VR_FX": rv["right.Fx"],
+            "VR_FY": rv["right.Fy"], "VR_STATUS": iv["status"], "VR_MODEL": iv["model"]}
 
 
 def extract(fmu, where):

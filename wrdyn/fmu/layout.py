@@ -12,6 +12,7 @@ from numba import njit
 
 from ..contact import point_kernels as pk
 from ..contact import wheel_kernels as wk
+from ..contact.kalker_coefficients import table
 from ..contact.point import AUTO_RESOLUTION, point_workspace, thresholds
 from ..geometry import kernels as gkern
 from .kernel import fmu_step
@@ -29,7 +30,7 @@ def data(wheelset):
         raise RuntimeError("the centred wheelset has no contact")
     beta, sy, sz = w._rail_pose
     cst = np.array([w.nominal_radius, w._eta0, w.max_gap, res[1], beta, sy, sz])
-    _, g, v = point_workspace(1, 1)
+    g, v = table()
     return (np.ascontiguousarray(w._wbp), np.ascontiguousarray(w._wc),
             np.ascontiguousarray(w._rbp), np.ascontiguousarray(w._rc), g.copy(), v.copy(), cst)
 

@@ -52,3 +52,11 @@ INTEGER_OUTPUTS = [("left.model", "model of the left main point: 1 hertz-fastsim
 N_IN = len(INPUTS)
 N_PAR = len(REAL_PARAMETERS) + len(INTEGER_PARAMETERS)
 N_OUT = len(OUTPUTS) + len(INTEGER_OUTPUTS)     # integer outputs stored as doubles at the end
+
+
+def value_references():
+    """({Real name: vr}, {Integer name: vr}): inputs, Real parameters, Real outputs in that
+    order; Integer parameters, then Integer outputs (the C wrapper's numbering)."""
+    reals = [n for n, *_ in INPUTS] + [n for n, *_ in REAL_PARAMETERS] + [n for n, *_ in OUTPUTS]
+    ints = [n for n, *_ in INTEGER_PARAMETERS] + [n for n, _ in INTEGER_OUTPUTS]
+    return {n: k for k, n in enumerate(reals)}, {n: k for k, n in enumerate(ints)}
