@@ -30,7 +30,8 @@ def gap_curvatures(gap, dx, dy):
 
 
 def solve_patch(gap, dx, dy, material, normal_force=None, penetration=None,
-                creepage=(0.0, 0.0, 0.0), mu=0.3, model="kp", epsilon="hertz", nx=20, ny=20):
+                creepage=(0.0, 0.0, 0.0), mu=0.3, model="kp", epsilon="hertz", nx=20, ny=20,
+                warm_start=None):
     """Solve one contact patch on the gap grid ``gap[i, j]`` [m] at x_i, y_j (centred grid,
     spacings dx, dy [m], x the rolling direction).
 
@@ -39,6 +40,8 @@ def solve_patch(gap, dx, dy, material, normal_force=None, penetration=None,
     ``epsilon`` "hertz" for the Hertz-consistent virtual penetration or a number such as 0.55),
     "fastsim" / "hertz-fastsim" (Hertz ellipse from the gap's curvatures at its minimum, FASTSIM
     with nx x ny elements), "exact" (Kalker's exact theory). Returns a ContactResult.
+    warm_start (exact only): a previous ContactResult on a grid of the same shape to start
+    the tangential solver from (sweeps, time integration).
     """
     if model not in MODELS:
         raise WrdynError(f"model must be one of {', '.join(MODELS)}, got {model!r}")
@@ -82,4 +85,4 @@ def solve_patch(gap, dx, dy, material, normal_force=None, penetration=None,
         res.info.update({"A": A, "B": B, "hertz": h})
         return res
     from .exact.solver import exact
-    return exact(g, dx, dy, material, normal_force, penetration, cr, mu)
+    return exact(g, dx, dy, material, normal_force, penetration, cr, mu, warm_start=warm_start)

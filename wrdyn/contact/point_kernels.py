@@ -134,7 +134,7 @@ def _run_grid(model, kind, pt, pose, prof, force_mode, load, xi, eta, phi, mu, e
     else:
         o = ws[9]
         st = exact_solve(gap, dx, dy, G, nu, force_mode, fn if force_mode else pen, xi, eta,
-                         phi, mu, EXACT_TOL[0], EXACT_TOL[1], 500, 500, ws[8], P, PX, PY, SX,
+                         phi, mu, EXACT_TOL[0], EXACT_TOL[1], 500, 500, False, ws[8], P, PX, PY, SX,
                          SY, ST, o)
         res[0] = o[EX_FN]
         res[1] = o[EX_FX]

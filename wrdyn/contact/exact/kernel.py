@@ -21,7 +21,8 @@ from ..kalker_coefficients import kalker_cij, table
 from .convolution import FFT_MIN, place_kernel
 from .influence import build_kernels
 from .normal import dense_matrix, polonsky_keer
-from .steady_rolling import DENSE_MAX, build_operator, difference_kernels, steady_rolling_dense
+from .steady_rolling import (DENSE_MAX, NEWTON_MAX, build_operator, difference_kernels,
+                             steady_rolling)
 
 EX_FN, EX_FX, EX_FY, EX_MZ, EX_PEN, EX_AREA, EX_PMAX, EX_NIT, EX_TIT, EX_OPS, EX_EDGE, \
     EX_DENSE = range(12)
@@ -55,14 +56,13 @@ def workspace(nx_max, ny_max):
             np.zeros((2, n)), np.zeros((2, (nx_max + 1) * ny_max)),   # 11, 12 tangential grids
             np.zeros(4 * capd * capd), np.zeros(4 * capd * capd, np.float32),  # 13, 14 T, T32
             np.zeros(2 * cap), np.zeros(2 * cap, np.float32), np.zeros(2 * cap, np.float32),  # 15-17
-            np.zeros(4 * cap + (nx_max + 1) * ny_max, np.int64),  # 18 iw
-            np.zeros(20 * cap + 3 * (GMRES_M + 1)),               # 19 fw
+            np.zeros(cap + (nx_max + 1) * ny_max, np.int64),     # 18 iw
+            np.zeros(33 * cap + 3 * (GMRES_M + 1)),               # 19 fw
             np.zeros((GMRES_M + 1) * 2 * cap),                    # 20 Krylov basis
             np.zeros((GMRES_M + 1, GMRES_M)),                     # 21 Hessenberg
-            np.zeros((3, cap)),                                   # 22 Newton scratch
-            np.zeros((2, cap), np.int64),                         # 23 contact element indices
-            np.zeros(16),                                         # 24 info scratch
-            *table())                                             # 25, 26 Kalker's Table E.3
+            np.zeros((2, cap), np.int64),                         # 22 contact element indices
+            np.zeros(16),                                         # 23 info scratch
+            *table())                                             # 24, 25 Kalker's Table E.3
 
 
 @kernel
@@ -110,11 +110,13 @@ def _setup(nx, ny, dx, dy, G, nu, ws):
 
 @kernel
 def exact_solve(gap, dx, dy, G, nu, force_mode, target, xi, eta, phi, mu, normal_tol,
-                tangential_tol, max_iter, dense_max, ws, p, qx, qy, sx, sy, stick, out):
+                tangential_tol, max_iter, dense_max, warm, ws, p, qx, qy, sx, sy, stick, out):
     """Exact solution on gap[nx, ny] [m] (spacings dx, dy [m]); G [Pa], nu [-];
     force_mode: target is the normal force [N], else the penetration [m]; dense_max: largest
-    contact-element count for the dense steady-rolling operator (0: always FFT). Writes the grids and
-    out (see the module doc); returns the status of the worse of the two problems."""
+    contact-element count for the dense steady-rolling operator (0: always FFT); warm: qx, qy
+    hold a previous traction solution on this grid to start the tangential problem from.
+    Writes the grids and out (see the module doc); returns the status of the worse of the two
+    problems."""
     nx, ny = gap.shape
     for k in range(EX_SIZE):
         out[k] = 0.0
@@ -155,15 +157,16 @@ def exact_solve(gap, dx, dy, G, nu, force_mode, target, xi, eta, phi, mu, normal
     r = ng[3][:n].reshape((nx, ny))
     c = ng[4][:n].reshape((nx, ny))
     po = ng[5][:n].reshape((nx, ny))
-    ninfo = ws[24][:3]
+    ninfo = ws[23][:3]
     st = polonsky_keer(gap, dx, dy, kzz, hzz, rev0, tw0, rev1, tw1, buf, col, fft, force_mode,
                        target, normal_tol, max_iter, p, u, g, t, r, c, po, ninfo, dense, row)
     out[EX_PEN] = ninfo[0]
     out[EX_NIT] = ninfo[1]
     for i in range(nx):
         for j in range(ny):
-            qx[i, j] = 0.0
-            qy[i, j] = 0.0
+            if not warm:
+                qx[i, j] = 0.0
+                qy[i, j] = 0.0
             sx[i, j] = 0.0
             sy[i, j] = 0.0
             stick[i, j] = 0.0
@@ -195,13 +198,15 @@ def exact_solve(gap, dx, dy, G, nu, force_mode, target, xi, eta, phi, mu, normal
     if xi == 0.0 and eta == 0.0 and phi == 0.0:
         for i in range(nx):
             for j in range(ny):
+                qx[i, j] = 0.0
+                qy[i, j] = 0.0
                 if p[i, j] > 0.0:
                     stick[i, j] = 1.0
         return st
     # contact elements, front (large x) first; preconditioner flexibilities: FASTSIM's for
     # the contact set's equivalent ellipse
-    ci = ws[23][0][:nc]
-    cj = ws[23][1][:nc]
+    ci = ws[22][0][:nc]
+    cj = ws[22][1][:nc]
     a = 0
     for i in range(nx - 1, -1, -1):
         for j in range(ny):
@@ -218,8 +223,8 @@ def exact_solve(gap, dx, dy, G, nu, force_mode, target, xi, eta, phi, mu, normal
         colmax = max(colmax, m)
     a_e = 0.5 * dx * colmax
     b_e = nc * da / (math.pi * a_e)
-    c3 = ws[24][3:6]
-    kalker_cij(a_e / b_e, nu, ws[25], ws[26], c3)
+    c3 = ws[23][3:6]
+    kalker_cij(a_e / b_e, nu, ws[24], ws[25], c3)
     lx = 8.0 * a_e / (3.0 * G * c3[0])
     ly = 8.0 * a_e / (3.0 * G * c3[1])
     n2 = 2 * nc
@@ -249,12 +254,12 @@ def exact_solve(gap, dx, dy, G, nu, force_mode, target, xi, eta, phi, mu, normal
             tdiag[2 * k + 1] = dgy
     pk = (not dense_t, ci, cj, dx, gq0, gq1, gu0, gu1, hxx, hyy, hxy, rev0, tw0, rev1, tw1,
           buf, col)
-    tinfo = ws[24][8:16]
+    tinfo = ws[23][8:16]
     m1 = GMRES_M + 1
-    st_t = steady_rolling_dense(
+    st_t = steady_rolling(
         p, dx, dy, T, T32, tdiag, ws[16][:n2], ws[17][:n2], ci, cj, nc, lx, ly, xi, eta, phi,
-        mu, tangential_tol, max_iter, qx, qy, sx, sy, stick, ws[18], ws[19],
-        ws[20][:m1 * n2].reshape((m1, n2)), ws[21], ws[22], tinfo, pk)
+        mu, tangential_tol, min(max_iter, NEWTON_MAX), warm, qx, qy, sx, sy, stick, ws[18], ws[19],
+        ws[20][:m1 * n2].reshape((m1, n2)), ws[21], tinfo, pk)
     out[EX_TIT] = tinfo[0]
     out[EX_OPS] = tinfo[2]
     out[EX_DENSE] = 1.0 if dense_t else 0.0

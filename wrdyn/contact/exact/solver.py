@@ -4,6 +4,7 @@ from functools import lru_cache
 
 import numpy as np
 
+from ...errors import WrdynError
 from ...kernels.status import NO_CONTACT, STATUS_TEXT
 from ..result import ContactResult
 from . import kernel as ek
@@ -21,16 +22,25 @@ def _workspace(nx, ny):
 
 def exact(gap, dx, dy, material, normal_force, penetration, creepage, mu,
           normal_tol=NORMAL_TOL, tangential_tol=TANGENTIAL_TOL, max_iter=500,
-          dense_max=ek.DENSE_MAX):
+          dense_max=ek.DENSE_MAX, warm_start=None):
     """Normal problem (Polonsky-Keer, prescribed load or penetration), then steady rolling.
 
     The workspace is cached per grid shape and reused between calls: call it from one
     thread per process (Dask workers are processes; run parallel sweeps that way).
     dense_max: contact elements up to which steady rolling forms the dense operator.
+    warm_start: a previous ContactResult on a grid of the same shape; the tangential solver
+    starts from its tractions (its slip and adhesion sets follow from them).
     """
     nx, ny = gap.shape
     ws = _workspace(nx, ny)
     p, qx, qy, sx, sy, stick = (np.zeros((nx, ny)) for _ in range(6))
+    warm = warm_start is not None and warm_start.tx is not None
+    if warm:
+        if np.shape(warm_start.tx) != (nx, ny):
+            raise WrdynError(f"warm_start has a {np.shape(warm_start.tx)} grid, the gap is "
+                             f"{(nx, ny)}: warm starts need the same grid")
+        qx[:] = warm_start.tx
+        qy[:] = warm_start.ty
     out = np.zeros(ek.EX_SIZE)
     force_mode = normal_force is not None
     xi, eta, phi = creepage
@@ -38,7 +48,7 @@ def exact(gap, dx, dy, material, normal_force, penetration, creepage, mu,
                         float(material.G), float(material.nu), force_mode,
                         float(normal_force if force_mode else penetration), float(xi),
                         float(eta), float(phi), float(mu), normal_tol, tangential_tol,
-                        int(max_iter), int(dense_max), ws, p, qx, qy, sx, sy, stick, out)
+                        int(max_iter), int(dense_max), warm, ws, p, qx, qy, sx, sy, stick, out)
     return result_from_kernel("exact", st, out, nx, ny, dx, dy, p, qx, qy, sx, sy, stick)
 
 

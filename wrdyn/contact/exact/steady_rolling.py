@@ -1,34 +1,51 @@
-"""njit kernel: steady rolling (the problem is stated in :mod:`tangential`).
+"""njit kernel: steady rolling (the problem is stated in :mod:`tangential`) by a damped
+semismooth Newton method.
 
 The operator ``T = D A`` over the contact area is applied either as a dense matrix (at most
-``DENSE_MAX`` contact elements: formed once, loop products (kernels.linalg), float32 for Krylov steps) or as the
-packed FFT product on the grid followed by the upstream differences (larger patches); the slip is
-``s = w + T q``:
+``DENSE_MAX`` contact elements: formed once, loop products (kernels.linalg), float32 for Krylov
+steps) or as the packed FFT product on the grid followed by the upstream differences (larger
+patches); the slip is ``s = w + T q``.
 
-* adhesion set H: GMRES on ``T_HH q_H = -(w + T q_S)_H`` (dense or FFT products),
-  right-preconditioned by the simplified theory (cumulative sums along the lines);
-* then every contact element solves its local Coulomb problem exactly from that slip
-  (Jacobi-type, slip turns relaxed by 0.85; Gauss-Seidel with the slip kept exact oscillates):
-  elements of H over the bound move to S, elements of S that can adhere return to H.
-* once the sets hold still, Newton's method on them (:func:`_newton_phase`): unknowns the
-  adhesion tractions and the slip angles, equations s_H = 0 and d x s = 0 on S; each step a
-  GMRES solve (float32 products, forcing 1e-2) preconditioned by the simplified theory on H
-  and the Jacobian's diagonal on S. It converges in 1-3 steps where the relaxed fixed point
-  needed 10-15 iterations; if a set condition breaks, the active-set loop resumes.
+The Coulomb conditions of all elements at once are the fixed point of a projection,
+
+    F(q) = q - Proj_g(q - rho s(q)) = 0,     g_I = mu p_I,  rho_I = 2 / (T_xx,II + T_yy,II)
+
+(adhesion where |q - rho s| <= g, i.e. s = 0; slip elsewhere, q on the bound and opposite to
+s; rho must be one scalar per element, or the projection turns q away from -s). F is semismooth; each Newton step solves ``J d = -F`` with its generalised Jacobian
+``J v = v - dP (v - rho T v)`` (dP = I in adhesion, g/|z| (I - z z^T/|z|^2) in slip) by GMRES
+(float32 products, forcing 1e-2), right-preconditioned by the same Jacobian with T replaced
+by its self and upstream coefficients (T_{I,I+} = -T_{I,I}, both taken as 1/rho), a forward
+substitution along the rolling lines: x_I = r_I + dP_I x_{I+}. A backtracking line search on
+|F| makes it converge from any start (measured: 4-9 steps from the simplified theory's start,
+large slip areas with spin included); the slip and adhesion sets follow from F, so no
+active-set loop can cycle.
+
+The earlier active-set solver (GMRES on the adhesion set, Jacobi-type local Coulomb updates,
+Newton once the sets held still) cycled between sets when spin made the slip area large
+(40 x 40, phi = 0.625 1/m: not converged, Fy half the converged value).
+
+Rigid slip of the spin term: the discrete slip of element I is the upstream difference over
+[x_I, x_I + hx]; the rigid slip eta + phi x is taken at x_I + hx / 6 (``SPIN_SHIFT``, as
+CONTACT's default, Vollebregt's user guide: "facphi"). At the element centre (what was done
+before) the spin-induced Fy of an 11 x 11 grid was 10-12 % small and converged only slowly;
+benchmarks/spin_discretisation.py measures the coarse-grid error against the refined limit
+for shifts 0, 1/6, 1/2.
 """
 import math
-
 
 from ...kernels import kernel
 from ...kernels.linalg import matvec_t
 from ...kernels.gmres import arnoldi_step, finish_cycle, givens_update, start_cycle
 from .convolution import conv_fft_pair
-from .tangential import _local, prec_apply, prec_solve
 
 from ...kernels.status import NOT_CONVERGED, OK
-LOOSE_STEPS = 3       # Krylov steps per solve while the sets still change (inexact active set)
+
 DENSE_MAX = 500       # contact elements (T: 2 n_c x 2 n_c doubles, 8 MB); measured: 4x faster
                       # than the FFT route at 20 x 20, no gain at 32 x 32
+SPIN_SHIFT = 1.0 / 6.0   # upstream shift of x in the spin's rigid slip, in elements
+FORCING = 1e-2        # relative GMRES tolerance per Newton step
+LINE_SEARCH = 30      # halvings of the Newton step at most
+NEWTON_MAX = 60       # Newton steps at most
 
 
 @kernel
@@ -99,318 +116,222 @@ def _dot(T, T32, v, r, v32, r32, single, pk):
 
 
 @kernel
-def _system_apply(v, out, single, T, T32, hsel, nh, ssel, ns, up_h, theta, cfac, dg, mu_p, full,
-                  rbuf, v32, r32, hx, lx, ly, z, ops, pk):
-    """out = J P^-1 v for the system on the fixed sets: unknowns the H tractions (2 nh) and the
-    S angles (ns); ns = 0 leaves the adhesion equations T_HH alone. Products in float32 when
-    single."""
-    n2 = full.shape[0]
-    # right preconditioner: lines for H, diagonal for S
-    prec_solve(v, z, nh, up_h, hx, lx, ly)
-    for j in range(ns):
-        z[2 * nh + j] = v[2 * nh + j] / dg[j]
-    for k in range(n2):
-        full[k] = 0.0
-    for k in range(nh):
-        a = hsel[k]
-        full[2 * a] = z[2 * k]
-        full[2 * a + 1] = z[2 * k + 1]
-    for j in range(ns):
-        a = ssel[j]
-        gb = mu_p[j]
-        full[2 * a] = -gb * math.sin(theta[j]) * z[2 * nh + j]
-        full[2 * a + 1] = gb * math.cos(theta[j]) * z[2 * nh + j]
-    _dot(T, T32, full, rbuf, v32, r32, single, pk)
-    ops[0] += 1
-    for k in range(nh):
-        a = hsel[k]
-        out[2 * k] = rbuf[2 * a]
-        out[2 * k + 1] = rbuf[2 * a + 1]
-    for j in range(ns):
-        a = ssel[j]
-        c = math.cos(theta[j])
-        sn_ = math.sin(theta[j])
-        out[2 * nh + j] = c * rbuf[2 * a + 1] - sn_ * rbuf[2 * a] + cfac[j] * z[2 * nh + j]
+def _residual(T, T32, q, wr, rho, gb, nc, F, s, z, rbuf, v32, r32, pk):
+    """s = w + T q (double precision), z = q - rho s, F = q - Proj_g(z).
+    Returns (|F|_2^2, max |F_c|)."""
+    _dot(T, T32, q, rbuf, v32, r32, False, pk)
+    f2 = 0.0
+    fm = 0.0
+    for a in range(nc):
+        sx = wr[2 * a] + rbuf[2 * a]
+        sy = wr[2 * a + 1] + rbuf[2 * a + 1]
+        s[2 * a] = sx
+        s[2 * a + 1] = sy
+        zx = q[2 * a] - rho[a] * sx
+        zy = q[2 * a + 1] - rho[a] * sy
+        z[2 * a] = zx
+        z[2 * a + 1] = zy
+        nz = math.sqrt(zx * zx + zy * zy)
+        if nz > gb[a]:
+            f = gb[a] / nz
+            zx *= f
+            zy *= f
+        fx = q[2 * a] - zx
+        fy = q[2 * a + 1] - zy
+        F[2 * a] = fx
+        F[2 * a + 1] = fy
+        f2 += fx * fx + fy * fy
+        fm = max(fm, abs(fx), abs(fy))
+    return f2, fm
 
 
 @kernel
-def _gmres(b, x, tol, abs_tol, max_steps, single, T, T32, hsel, nh, ssel, ns, up_h, theta, cfac,
-           dg, mu_p, hx, lx, ly, V, H, cs, sn, g, y, z, w, full, rbuf, v32, r32, ops, pk):
-    """Right-preconditioned restarted GMRES for J x = b on the fixed sets (:func:`_system_apply`;
-    x: warm start in, solution out): stops at |residual| <= max(tol |b|, abs_tol) or after
-    max_steps Krylov steps. Krylov steps in float32; each cycle's residual in float32 too when
-    single, else in double precision (mixed-precision GMRES: the restarts refine the steps)."""
-    n = 2 * nh + ns
-    m = min(V.shape[0] - 1, max_steps)
-    cycles = (max_steps + m - 1) // m
-    bn = 0.0
+def _jacobian_parts(z, gb, nc, dP):
+    """dP[3a:3a+3] = (xx, xy, yy) of the projection's derivative at z_a (identity in adhesion)."""
+    for a in range(nc):
+        zx = z[2 * a]
+        zy = z[2 * a + 1]
+        nz = math.sqrt(zx * zx + zy * zy)
+        if nz <= gb[a]:
+            dP[3 * a] = 1.0
+            dP[3 * a + 1] = 0.0
+            dP[3 * a + 2] = 1.0
+        else:
+            f = gb[a] / nz
+            ex = zx / nz
+            ey = zy / nz
+            dP[3 * a] = f * (1.0 - ex * ex)
+            dP[3 * a + 1] = -f * ex * ey
+            dP[3 * a + 2] = f * (1.0 - ey * ey)
+
+
+@kernel
+def _prec_solve(r, x, nc, up, dP):
+    """x = M^-1 r, M the Jacobian with T replaced by its self and upstream coefficients:
+    forward substitution front first, x_a = r_a + dP_a x_up(a)."""
+    for a in range(nc):
+        xx = r[2 * a]
+        xy = r[2 * a + 1]
+        u = up[a]
+        if u >= 0:
+            ux = x[2 * u]
+            uy = x[2 * u + 1]
+            xx += dP[3 * a] * ux + dP[3 * a + 1] * uy
+            xy += dP[3 * a + 1] * ux + dP[3 * a + 2] * uy
+        x[2 * a] = xx
+        x[2 * a + 1] = xy
+
+
+@kernel
+def _jacobian_apply(v, out, nc, rho, dP, T, T32, rbuf, v32, r32, pk):
+    """out = J v = v - dP (v - rho T v), products in float32 on the dense route."""
+    _dot(T, T32, v, rbuf, v32, r32, True, pk)
+    for a in range(nc):
+        rx = v[2 * a] - rho[a] * rbuf[2 * a]
+        ry = v[2 * a + 1] - rho[a] * rbuf[2 * a + 1]
+        out[2 * a] = v[2 * a] - (dP[3 * a] * rx + dP[3 * a + 1] * ry)
+        out[2 * a + 1] = v[2 * a + 1] - (dP[3 * a + 1] * rx + dP[3 * a + 2] * ry)
+
+
+@kernel
+def _newton_direction(F, d, nc, up, rho, dP, T, T32, V, H, cs, sn, g, y, zb, w, rbuf, v32,
+                      r32, ops, max_steps, pk):
+    """d = -J^-1 F by right-preconditioned restarted GMRES to |residual| <= FORCING |F|."""
+    n = 2 * nc
+    m = V.shape[0] - 1
     for k in range(n):
-        bn += b[k] * b[k]
-    bn = math.sqrt(bn)
-    if bn == 0.0:
-        for k in range(n):
-            x[k] = 0.0
-        return
-    stop = max(tol * bn, abs_tol)
-    prec_apply(x, y, nh, up_h, hx, lx, ly)
-    for j in range(ns):
-        y[2 * nh + j] = x[2 * nh + j] * dg[j]
-    for _ in range(cycles):
-        _system_apply(y, w, single, T, T32, hsel, nh, ssel, ns, up_h, theta, cfac, dg, mu_p, full,
-                      rbuf, v32, r32, hx, lx, ly, z, ops, pk)
-        for k in range(n):
-            w[k] = b[k] - w[k]
-        beta = start_cycle(w, V, g, n, m)
-        if beta <= stop:
-            break
+        y[k] = 0.0
+        w[k] = -F[k]
+    bn = start_cycle(w, V, g, n, m)
+    stop = FORCING * bn
+    steps = 0
+    while steps < max_steps:
         kk = 0
         for jj in range(m):
-            _system_apply(V[jj], w, True, T, T32, hsel, nh, ssel, ns, up_h, theta, cfac, dg, mu_p,
-                          full, rbuf, v32, r32, hx, lx, ly, z, ops, pk)
+            _prec_solve(V[jj], zb, nc, up, dP)
+            _jacobian_apply(zb, w, nc, rho, dP, T, T32, rbuf, v32, r32, pk)
+            ops[0] += 1
             hk = arnoldi_step(w, V, H, jj, n)
             res = givens_update(H, cs, sn, g, jj)
             kk = jj + 1
-            if res <= stop or hk == 0.0:
+            steps += 1
+            if res <= stop or hk == 0.0 or steps >= max_steps:
                 break
         finish_cycle(H, g, V, y, kk, n)
-    prec_solve(y, x, nh, up_h, hx, lx, ly)
-    for j in range(ns):
-        x[2 * nh + j] = y[2 * nh + j] / dg[j]
-
-
-@kernel
-def _newton_phase(T, T32, tdiag, p, ci, cj, nc, hsel, nh, ssel, ns, up_h, q, s, xi, eta, phi, mu,
-                  tol, pmax, hx, hy, lx, ly, x0, y0, V, H, cs, sn, g, R, dlt, ybuf, z, w, theta,
-                  cfac, dg, mu_p, full, rbuf, v32, r32, ops, max_steps, pk):
-    """Newton on the fixed sets: s_H = 0 and slip tractions antiparallel to the slip.
-    Returns 0 converged, 1 a set condition broke (back to the active-set loop), 2 no progress."""
-    n = 2 * nh + ns
-    m = V.shape[0] - 1
-    for j in range(ns):
-        a = ssel[j]
-        theta[j] = math.atan2(q[2 * a + 1], q[2 * a])
-        mu_p[j] = mu * p[ci[a], cj[a]]
-    for step in range(max_steps):
-        _dot(T, T32, q, rbuf, v32, r32, False, pk)
+        if res <= stop or hk == 0.0 or steps >= max_steps:
+            break
+        # restart: residual of the preconditioned system at y
+        _prec_solve(y, zb, nc, up, dP)
+        _jacobian_apply(zb, w, nc, rho, dP, T, T32, rbuf, v32, r32, pk)
         ops[0] += 1
-        for a in range(nc):
-            s[2 * a] = xi - phi * (y0 + cj[a] * hy) + rbuf[2 * a]
-            s[2 * a + 1] = eta + phi * (x0 + ci[a] * hx) + rbuf[2 * a + 1]
-        # residual and the S diagonal
-        for k in range(nh):
-            a = hsel[k]
-            R[2 * k] = -s[2 * a]
-            R[2 * k + 1] = -s[2 * a + 1]
-        for j in range(ns):
-            a = ssel[j]
-            c = math.cos(theta[j])
-            sn_ = math.sin(theta[j])
-            ds = c * s[2 * a] + sn_ * s[2 * a + 1]
-            if ds >= 0.0:
-                return 1                 # slip no longer opposite to the traction
-            cfac[j] = -ds
-            dg[j] = -ds + mu_p[j] * (tdiag[2 * a] * sn_ * sn_ + tdiag[2 * a + 1] * c * c)
-            R[2 * nh + j] = -(c * s[2 * a + 1] - sn_ * s[2 * a])
-        # Newton step J dlt = R (float32 products, forcing 1e-2)
         for k in range(n):
-            dlt[k] = 0.0
-        _gmres(R, dlt, 1e-2, 0.0, 20 * m, True, T, T32, hsel, nh, ssel, ns, up_h, theta, cfac, dg,
-               mu_p, hx, lx, ly, V, H, cs, sn, g, ybuf, z, w, full, rbuf, v32, r32, ops, pk)
-        change = 0.0
-        for k in range(nh):
-            a = hsel[k]
-            q[2 * a] += dlt[2 * k]
-            q[2 * a + 1] += dlt[2 * k + 1]
-            change = max(change, abs(dlt[2 * k]), abs(dlt[2 * k + 1]))
-            gb = mu * p[ci[a], cj[a]]
-            if q[2 * a] ** 2 + q[2 * a + 1] ** 2 > gb * gb * (1.0 + 1e-12):
-                return 1                 # an adhesion element left its bound
-        for j in range(ns):
-            a = ssel[j]
-            theta[j] += dlt[2 * nh + j]
-            nx_ = mu_p[j] * math.cos(theta[j])
-            ny_ = mu_p[j] * math.sin(theta[j])
-            change = max(change, abs(nx_ - q[2 * a]), abs(ny_ - q[2 * a + 1]))
-            q[2 * a] = nx_
-            q[2 * a + 1] = ny_
-        if change <= tol * mu * pmax:
-            return 0
-    return 2
+            w[k] = -F[k] - w[k]
+        if start_cycle(w, V, g, n, m) <= stop:
+            break
+    _prec_solve(y, d, nc, up, dP)
 
 
 @kernel
-def steady_rolling_dense(p, hx, hy, T, T32, tdiag, v32, r32, ci, cj, nc, lx, ly, xi, eta, phi,
-                         mu, tol, maxit, qx, qy, sx, sy, stick, iw, fw, V, H, sc, info, pk):
-    """Dense-operator steady rolling over the nc contact elements (ci, cj sorted front first:
-    i descending). T from :func:`build_operator`, T32 its float32 copy (products of the loose
-    phase; v32, r32 float32 [2 nc] workspace); sc float64 [3, nc] Newton scratch (one row
-    turns the Newton phase off). Outputs qx, qy, slip sx, sy, stick on the
-    grid. Workspace iw int64 [4 nc + (nx+1) ny], fw float64 [20 nc + 3 (m+1)].
-    info = (outer iterations, last change, products)."""
+def steady_rolling(p, hx, hy, T, T32, tdiag, v32, r32, ci, cj, nc, lx, ly, xi, eta, phi, mu,
+                   tol, maxit, warm, qx, qy, sx, sy, stick, iw, fw, V, H, info, pk):
+    """Steady rolling over the nc contact elements (ci, cj sorted front first: i descending).
+    T from :func:`build_operator` (T32 its float32 copy; v32, r32 float32 [2 nc]), tdiag its
+    diagonal [2 nc]; lx, ly the simplified theory's flexibilities of the cold start.
+    warm: start from the tractions in qx, qy (a previous solution; clipped to the bound), else
+    from the simplified theory. Outputs qx, qy, slip sx, sy, stick on the grid.
+    Converged when max |F| <= tol mu max(p). Workspace iw int64 [2 nc + (nx+1) ny],
+    fw float64 [33 nc + 3 (m+1)]. info = (Newton steps, max |F| / (mu max p), products,
+    line-search halvings)."""
     nx, ny = p.shape
     m = V.shape[0] - 1
-    state = iw[0:nc]            # 1 adhesion, 2 slip
-    hsel = iw[nc:2 * nc]
-    up_h = iw[2 * nc:3 * nc]
-    hpos = iw[3 * nc:4 * nc]
-    grid_pos = iw[4 * nc:4 * nc + (nx + 1) * ny].reshape((nx + 1, ny))
+    up = iw[0:nc]
+    grid_pos = iw[nc:nc + (nx + 1) * ny].reshape((nx + 1, ny))
     q = fw[0:2 * nc]
     s = fw[2 * nc:4 * nc]
-    b = fw[4 * nc:6 * nc]
-    xh = fw[6 * nc:8 * nc]
-    y = fw[8 * nc:10 * nc]
-    z = fw[10 * nc:12 * nc]
-    full = fw[12 * nc:14 * nc]
-    w = fw[14 * nc:16 * nc]
-    r = fw[16 * nc:18 * nc]
-    theta = fw[18 * nc:20 * nc]   # slip angles of the Newton phase
-    cs = fw[20 * nc:20 * nc + m + 1]
-    sn = fw[20 * nc + m + 1:20 * nc + 2 * m + 2]
-    g = fw[20 * nc + 2 * m + 2:20 * nc + 3 * m + 3]
+    F = fw[4 * nc:6 * nc]
+    z = fw[6 * nc:8 * nc]
+    d = fw[8 * nc:10 * nc]
+    qt = fw[10 * nc:12 * nc]
+    Ft = fw[12 * nc:14 * nc]
+    st_ = fw[14 * nc:16 * nc]
+    zt = fw[16 * nc:18 * nc]
+    y = fw[18 * nc:20 * nc]
+    zb = fw[20 * nc:22 * nc]
+    w = fw[22 * nc:24 * nc]
+    rbuf = fw[24 * nc:26 * nc]
+    wr = fw[26 * nc:28 * nc]
+    dP = fw[28 * nc:31 * nc]
+    gb = fw[31 * nc:32 * nc]
+    rho = fw[32 * nc:33 * nc]
+    cs = fw[33 * nc:33 * nc + m + 1]
+    sn = fw[33 * nc + m + 1:33 * nc + 2 * m + 2]
+    g = fw[33 * nc + 2 * m + 2:33 * nc + 3 * m + 3]
     ops = info[2:3]
     ops[0] = 0.0
-    loc = info[4:7]
+    info[3] = 0.0
     x0 = -(nx - 1) * 0.5 * hx
     y0 = -(ny - 1) * 0.5 * hy
     pmax = 0.0
     for i in range(nx + 1):
         for j in range(ny):
             grid_pos[i, j] = -1
-    tmax = 0.0          # largest local stiffness (ds/dq) of an element
     for a in range(nc):
         grid_pos[ci[a], cj[a]] = a
-        if p[ci[a], cj[a]] > pmax:
-            pmax = p[ci[a], cj[a]]
-        tmax = max(tmax, tdiag[2 * a], tdiag[2 * a + 1])
-    # start: simplified theory along each line (elements sorted front first)
+        gb[a] = mu * p[ci[a], cj[a]]
+        rho[a] = 2.0 / (tdiag[2 * a] + tdiag[2 * a + 1])
+        pmax = max(pmax, p[ci[a], cj[a]])
+        wr[2 * a] = xi - phi * (y0 + cj[a] * hy)
+        wr[2 * a + 1] = eta + phi * (x0 + (ci[a] + SPIN_SHIFT) * hx)
     for a in range(nc):
-        i = ci[a]
-        j = cj[a]
-        u = grid_pos[i + 1, j]
-        px_ = q[2 * u] if u >= 0 else 0.0
-        py_ = q[2 * u + 1] if u >= 0 else 0.0
-        tx = px_ - hx * (xi - phi * (y0 + j * hy)) / lx
-        ty = py_ - hx * (eta + phi * (x0 + i * hx)) / ly
-        gb = mu * p[i, j]
+        up[a] = grid_pos[ci[a] + 1, cj[a]]
+    # start: the previous solution, or the simplified theory along each line (front first)
+    for a in range(nc):
+        if warm:
+            tx = qx[ci[a], cj[a]]
+            ty = qy[ci[a], cj[a]]
+        else:
+            u = up[a]
+            tx = (q[2 * u] if u >= 0 else 0.0) - hx * wr[2 * a] / lx
+            ty = (q[2 * u + 1] if u >= 0 else 0.0) - hx * wr[2 * a + 1] / ly
         tt = math.sqrt(tx * tx + ty * ty)
-        state[a] = 1
-        if tt > gb:
-            tx *= gb / tt
-            ty *= gb / tt
-            state[a] = 2
+        if tt > gb[a]:
+            tx *= gb[a] / tt
+            ty *= gb[a] / tt
         q[2 * a] = tx
         q[2 * a + 1] = ty
+    f2, fm = _residual(T, T32, q, wr, rho, gb, nc, F, s, z, rbuf, v32, r32, pk)
+    ops[0] += 1
     status = NOT_CONVERGED
-    lin_tol = 1e-3
-    change = 0.0
-    last_change = 0.0
-    use_newton = sc.shape[0] >= 3
     it = 0
-    for it in range(1, maxit + 1):
-        # adhesion set and its upstream links
-        nh = 0
-        for a in range(nc):
-            hpos[a] = -1
-            if state[a] == 1:
-                hsel[nh] = a
-                hpos[a] = nh
-                nh += 1
-        for k in range(nh):
-            a = hsel[k]
-            u = grid_pos[ci[a] + 1, cj[a]]
-            up_h[k] = hpos[u] if u >= 0 else -1
-        if nh > 0:
-            # b = -(w + T q_S)_H
-            for k in range(2 * nc):
-                full[k] = 0.0
-            for a in range(nc):
-                if state[a] == 2:
-                    full[2 * a] = q[2 * a]
-                    full[2 * a + 1] = q[2 * a + 1]
-            _dot(T, T32, full, r, v32, r32, lin_tol >= 1e-5, pk)
-            ops[0] += 1
-            for k in range(nh):
-                a = hsel[k]
-                i = ci[a]
-                j = cj[a]
-                b[2 * k] = -(xi - phi * (y0 + j * hy) + r[2 * a])
-                b[2 * k + 1] = -(eta + phi * (x0 + i * hx) + r[2 * a + 1])
-                xh[2 * k] = q[2 * a]
-                xh[2 * k + 1] = q[2 * a + 1]
-            # fixed sets: slip residual worth a traction error of 1 % of the last change,
-            # down to tol mu pmax (inexact-Newton-like forcing)
-            abs_tol = 0.0
-            if lin_tol < 1e-5:
-                abs_tol = max(tol * mu * pmax, 0.01 * last_change) * tmax * math.sqrt(2.0 * nh)
-            steps = 1600 if lin_tol < 1e-5 else LOOSE_STEPS
-            loose = lin_tol >= 1e-5
-            _gmres(b, xh, lin_tol, abs_tol, steps, loose, T, T32, hsel, nh, hpos, 0, up_h, theta, sc[0], sc[1], sc[2],
-                   hx, lx, ly, V, H, cs, sn, g, y, z, w, full, r, v32, r32, ops, pk)
-            for k in range(nh):
-                a = hsel[k]
-                q[2 * a] = xh[2 * k]
-                q[2 * a + 1] = xh[2 * k + 1]
-        # slip of the whole area (float64 in the tight phase)
-        _dot(T, T32, q, r, v32, r32, lin_tol >= 1e-5, pk)
-        ops[0] += 1
-        for a in range(nc):
-            s[2 * a] = xi - phi * (y0 + cj[a] * hy) + r[2 * a]
-            s[2 * a + 1] = eta + phi * (x0 + ci[a] * hx) + r[2 * a + 1]
-        # local Coulomb problems from this slip (Jacobi-type; element Gauss-Seidel with the slip
-        # kept exact oscillates like Gauss-Seidel on T itself); slip turns relaxed by 0.85
-        changes = 0
-        change = 0.0
-        for a in range(nc):
-            gb = mu * p[ci[a], cj[a]]
-            qa_x = q[2 * a]
-            qa_y = q[2 * a + 1]
-            if state[a] == 1 and qa_x * qa_x + qa_y * qa_y <= gb * gb * (1.0 + 1e-12):
-                continue
-            mxx = tdiag[2 * a]
-            myy = tdiag[2 * a + 1]
-            sbx = s[2 * a] - mxx * qa_x
-            sby = s[2 * a + 1] - myy * qa_y
-            _local(sbx, sby, mxx, myy, gb, loc)
-            if state[a] == 1:
-                state[a] = 2
-                changes += 1
-                if loc[2] == 1.0:
-                    f = gb / math.sqrt(qa_x * qa_x + qa_y * qa_y)
-                    loc[0] = qa_x * f
-                    loc[1] = qa_y * f
-            elif loc[2] == 1.0:
-                state[a] = 1
-                changes += 1
-            else:
-                nqx = qa_x + 0.85 * (loc[0] - qa_x)
-                nqy = qa_y + 0.85 * (loc[1] - qa_y)
-                f = math.sqrt(nqx * nqx + nqy * nqy)
-                if f > 0.0:
-                    loc[0] = nqx * gb / f
-                    loc[1] = nqy * gb / f
-            change = max(change, max(abs(loc[0] - qa_x), abs(loc[1] - qa_y)))
-            q[2 * a] = loc[0]
-            q[2 * a + 1] = loc[1]
-        if changes == 0 and change <= tol * mu * pmax and lin_tol < 1e-5:
-            status = OK          # adhesion solve was forced to 1 % of the previous change
+    stop = tol * mu * pmax
+    while True:
+        if fm <= stop:
+            status = OK
             break
-        last_change = change
-        if changes == 0 and use_newton and (nh > 0 or it > 10):   # full slip: fixed point first
-            # the sets hold still: Newton on them (adhesion tractions and slip angles at once)
-            ns = 0
-            for a in range(nc):
-                if state[a] == 2:
-                    hpos[ns] = a
-                    ns += 1
-            res_ = _newton_phase(T, T32, tdiag, p, ci, cj, nc, hsel, nh, hpos, ns, up_h, q, s, xi,
-                                 eta, phi, mu, tol, pmax, hx, hy, lx, ly, x0, y0, V, H, cs, sn, g,
-                                 b, xh, y, z, w, theta, sc[0], sc[1], sc[2], full, r, v32, r32,
-                                 ops, 8, pk)
-            if res_ == 0:
-                status = OK
-                change = 0.0
+        if it >= maxit:
+            break
+        it += 1
+        _jacobian_parts(z, gb, nc, dP)
+        _newton_direction(F, d, nc, up, rho, dP, T, T32, V, H, cs, sn, g, y, zb, w, rbuf,
+                          v32, r32, ops, 4 * m, pk)
+        # backtracking on |F|_2
+        t = 1.0
+        for _ in range(LINE_SEARCH):
+            for k in range(2 * nc):
+                qt[k] = q[k] + t * d[k]
+            f2t, fmt = _residual(T, T32, qt, wr, rho, gb, nc, Ft, st_, zt, rbuf, v32, r32, pk)
+            ops[0] += 1
+            if f2t <= (1.0 - 1e-4 * t) ** 2 * f2:
                 break
-        lin_tol = 1e-12 if changes == 0 else 1e-3
+            t *= 0.5
+            info[3] += 1.0
+        for k in range(2 * nc):
+            q[k] = qt[k]
+            F[k] = Ft[k]
+            s[k] = st_[k]
+            z[k] = zt[k]
+        f2 = f2t
+        fm = fmt
     for i in range(nx):
         for j in range(ny):
             qx[i, j] = 0.0
@@ -423,11 +344,13 @@ def steady_rolling_dense(p, hx, hy, T, T32, tdiag, v32, r32, ci, cj, nc, lx, ly,
         j = cj[a]
         qx[i, j] = q[2 * a]
         qy[i, j] = q[2 * a + 1]
-        if state[a] == 1:
+        zx = z[2 * a]
+        zy = z[2 * a + 1]
+        if zx * zx + zy * zy <= gb[a] * gb[a]:
             stick[i, j] = 1.0
         else:
             sx[i, j] = s[2 * a]
             sy[i, j] = s[2 * a + 1]
     info[0] = it
-    info[1] = change
+    info[1] = fm / (mu * pmax) if pmax > 0.0 else 0.0
     return status
