@@ -24,7 +24,8 @@ from ..kernels import kernel
 from ..kernels.status import BAD_INPUT, EDGE, NO_CONTACT, NOT_CONVERGED, OK
 from ..geometry.gap_kernels import gap_grid, strip_gap
 from ..geometry.kernels import PT_A, PT_B, PT_GAP, PT_NZ
-from .exact.kernel import EX_AREA, EX_EDGE, EX_FN, EX_FX, EX_FY, EX_MZ, EX_PEN, EX_PMAX, exact_solve
+from .exact.kernel import (EX_AREA, EX_EDGE, EX_FN, EX_FX, EX_FY, EX_MZ, EX_PEN, EX_PMAX,
+                           SPIN_SHIFT, exact_solve)
 from .fastsim_kernels import BOUND_PARABOLIC, fastsim
 from .hertz_kernels import HZ_AX, HZ_BY, HZ_P0, HZ_PEN, hertz
 from .kalker_coefficients import kalker_cij
@@ -134,7 +135,8 @@ def _run_grid(model, kind, pt, pose, prof, force_mode, load, xi, eta, phi, mu, e
     else:
         o = ws[9]
         st = exact_solve(gap, dx, dy, G, nu, force_mode, fn if force_mode else pen, xi, eta,
-                         phi, mu, EXACT_TOL[0], EXACT_TOL[1], 500, 500, False, ws[8], P, PX, PY, SX,
+                         phi, mu, EXACT_TOL[0], EXACT_TOL[1], 500, 500, False, SPIN_SHIFT, ws[8], P,
+                         PX, PY, SX,
                          SY, ST, o)
         res[0] = o[EX_FN]
         res[1] = o[EX_FX]

@@ -21,8 +21,8 @@ from ..kalker_coefficients import kalker_cij, table
 from .convolution import FFT_MIN, place_kernel
 from .influence import build_kernels
 from .normal import dense_matrix, polonsky_keer
-from .steady_rolling import (DENSE_MAX, NEWTON_MAX, build_operator, difference_kernels,
-                             steady_rolling)
+from .steady_rolling import (DENSE_MAX, NEWTON_MAX, SPIN_SHIFT, build_operator,
+                             difference_kernels, steady_rolling)
 
 EX_FN, EX_FX, EX_FY, EX_MZ, EX_PEN, EX_AREA, EX_PMAX, EX_NIT, EX_TIT, EX_OPS, EX_EDGE, \
     EX_DENSE = range(12)
@@ -110,11 +110,13 @@ def _setup(nx, ny, dx, dy, G, nu, ws):
 
 @kernel
 def exact_solve(gap, dx, dy, G, nu, force_mode, target, xi, eta, phi, mu, normal_tol,
-                tangential_tol, max_iter, dense_max, warm, ws, p, qx, qy, sx, sy, stick, out):
+                tangential_tol, max_iter, dense_max, warm, spin_shift, ws, p, qx, qy, sx, sy,
+                stick, out):
     """Exact solution on gap[nx, ny] [m] (spacings dx, dy [m]); G [Pa], nu [-];
     force_mode: target is the normal force [N], else the penetration [m]; dense_max: largest
     contact-element count for the dense steady-rolling operator (0: always FFT); warm: qx, qy
-    hold a previous traction solution on this grid to start the tangential problem from.
+    hold a previous traction solution on this grid to start the tangential problem from;
+    spin_shift: see :data:`steady_rolling.SPIN_SHIFT`.
     Writes the grids and out (see the module doc); returns the status of the worse of the two
     problems."""
     nx, ny = gap.shape
@@ -258,7 +260,8 @@ def exact_solve(gap, dx, dy, G, nu, force_mode, target, xi, eta, phi, mu, normal
     m1 = GMRES_M + 1
     st_t = steady_rolling(
         p, dx, dy, T, T32, tdiag, ws[16][:n2], ws[17][:n2], ci, cj, nc, lx, ly, xi, eta, phi,
-        mu, tangential_tol, min(max_iter, NEWTON_MAX), warm, qx, qy, sx, sy, stick, ws[18], ws[19],
+        mu, spin_shift, tangential_tol, min(max_iter, NEWTON_MAX), warm, qx, qy, sx, sy, stick,
+        ws[18], ws[19],
         ws[20][:m1 * n2].reshape((m1, n2)), ws[21], tinfo, pk)
     out[EX_TIT] = tinfo[0]
     out[EX_OPS] = tinfo[2]

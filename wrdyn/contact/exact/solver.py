@@ -22,7 +22,7 @@ def _workspace(nx, ny):
 
 def exact(gap, dx, dy, material, normal_force, penetration, creepage, mu,
           normal_tol=NORMAL_TOL, tangential_tol=TANGENTIAL_TOL, max_iter=500,
-          dense_max=ek.DENSE_MAX, warm_start=None):
+          dense_max=ek.DENSE_MAX, warm_start=None, spin_shift=ek.SPIN_SHIFT):
     """Normal problem (Polonsky-Keer, prescribed load or penetration), then steady rolling.
 
     The workspace is cached per grid shape and reused between calls: call it from one
@@ -30,6 +30,8 @@ def exact(gap, dx, dy, material, normal_force, penetration, creepage, mu,
     dense_max: contact elements up to which steady rolling forms the dense operator.
     warm_start: a previous ContactResult on a grid of the same shape; the tangential solver
     starts from its tractions (its slip and adhesion sets follow from them).
+    spin_shift: elements upstream at which the spin's rigid slip is taken (a discretisation
+    choice, benchmarks/spin_discretisation.py).
     """
     nx, ny = gap.shape
     ws = _workspace(nx, ny)
@@ -48,7 +50,8 @@ def exact(gap, dx, dy, material, normal_force, penetration, creepage, mu,
                         float(material.G), float(material.nu), force_mode,
                         float(normal_force if force_mode else penetration), float(xi),
                         float(eta), float(phi), float(mu), normal_tol, tangential_tol,
-                        int(max_iter), int(dense_max), warm, ws, p, qx, qy, sx, sy, stick, out)
+                        int(max_iter), int(dense_max), warm, float(spin_shift), ws, p, qx,
+                        qy, sx, sy, stick, out)
     return result_from_kernel("exact", st, out, nx, ny, dx, dy, p, qx, qy, sx, sy, stick)
 
 

@@ -25,8 +25,8 @@ Newton once the sets held still) cycled between sets when spin made the slip are
 (40 x 40, phi = 0.625 1/m: not converged, Fy half the converged value).
 
 Rigid slip of the spin term: the discrete slip of element I is the upstream difference over
-[x_I, x_I + hx]; the rigid slip eta + phi x is taken at x_I + hx / 6 (``SPIN_SHIFT``, as
-CONTACT's default, Vollebregt's user guide: "facphi"). At the element centre (what was done
+[x_I, x_I + hx]; the rigid slip eta + phi x is taken at x_I + hx / 6 (``SPIN_SHIFT``, the
+default of CONTACT, Vollebregt, whose source calls its factor facphi). At the element centre (what was done
 before) the spin-induced Fy of an 11 x 11 grid was 10-12 % small and converged only slowly;
 benchmarks/spin_discretisation.py measures the coarse-grid error against the refined limit
 for shifts 0, 1/6, 1/2.
@@ -233,10 +233,11 @@ def _newton_direction(F, d, nc, up, rho, dP, T, T32, V, H, cs, sn, g, y, zb, w, 
 
 @kernel
 def steady_rolling(p, hx, hy, T, T32, tdiag, v32, r32, ci, cj, nc, lx, ly, xi, eta, phi, mu,
-                   tol, maxit, warm, qx, qy, sx, sy, stick, iw, fw, V, H, info, pk):
+                   spin_shift, tol, maxit, warm, qx, qy, sx, sy, stick, iw, fw, V, H, info, pk):
     """Steady rolling over the nc contact elements (ci, cj sorted front first: i descending).
     T from :func:`build_operator` (T32 its float32 copy; v32, r32 float32 [2 nc]), tdiag its
-    diagonal [2 nc]; lx, ly the simplified theory's flexibilities of the cold start.
+    diagonal [2 nc]; lx, ly the simplified theory's flexibilities of the cold start;
+    spin_shift: x of the spin's rigid slip taken that many elements upstream (SPIN_SHIFT).
     warm: start from the tractions in qx, qy (a previous solution; clipped to the bound), else
     from the simplified theory. Outputs qx, qy, slip sx, sy, stick on the grid.
     Converged when max |F| <= tol mu max(p). Workspace iw int64 [2 nc + (nx+1) ny],
@@ -281,7 +282,7 @@ def steady_rolling(p, hx, hy, T, T32, tdiag, v32, r32, ci, cj, nc, lx, ly, xi, e
         rho[a] = 2.0 / (tdiag[2 * a] + tdiag[2 * a + 1])
         pmax = max(pmax, p[ci[a], cj[a]])
         wr[2 * a] = xi - phi * (y0 + cj[a] * hy)
-        wr[2 * a + 1] = eta + phi * (x0 + (ci[a] + SPIN_SHIFT) * hx)
+        wr[2 * a + 1] = eta + phi * (x0 + (ci[a] + spin_shift) * hx)
     for a in range(nc):
         up[a] = grid_pos[ci[a] + 1, cj[a]]
     # start: the previous solution, or the simplified theory along each line (front first)
