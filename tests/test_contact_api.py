@@ -35,8 +35,7 @@ def test_every_model_runs_over_the_range(uic):
     assert np.isfinite(out["force"]).all() and np.isfinite(out["Fx"]).all()
     ok = out["status"][:, :3] == 0            # hertz-fastsim, kp and auto: always ok
     assert ok[:, :2].all() and (out["status"][:, 3] == 0).all()
-    exact_ok = (out["status"][:, 2] == 0).mean()
-    assert exact_ok >= 0.9                    # flange + large spin: a few "not converged"
+    assert (out["status"][:, 2] == 0).all()   # the exact solver converges, flange points too
     # vertical load: the normal components carry Q (load_split); on the tread the creep forces
     # tilt the vertical force by less than 2 % (at the flange they add to it: Nadal)
     tread = (np.abs(dy.ravel()) <= 4e-3) & (yaw.ravel() == 0)
@@ -45,6 +44,14 @@ def test_every_model_runs_over_the_range(uic):
     # a position's models share the geometry: same number of points, same normal forces
     assert (out["n_points"] == out["n_points"][:, :1]).all()
     assert np.allclose(out["Fn"][:, 0], out["Fn"][:, 1])
+
+
+def test_exact_converges_on_every_seed_point(seed):
+    """S1002CN/CN60, dy -8..+10 mm, yaw +-25 mrad, mu 0.3 and 0.5: every point status ok."""
+    dy, yaw = np.meshgrid(np.arange(-8, 11, 1) * 1e-3, [-25e-3, 0.0, 25e-3])
+    for mu in (0.3, 0.5):
+        out = wrdyn.solve_contacts(seed, dy.ravel(), yaw.ravel(), Q, models=("exact",), mu=mu)
+        assert (out["status"] == 0).all() and np.isfinite(out["Fx"]).all()
 
 
 def test_mirror_symmetry(uic):

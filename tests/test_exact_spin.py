@@ -39,24 +39,26 @@ def test_large_spin_on_a_fine_grid_converges():
     r = solve(gap, dx, dy, (0.0, -6.25e-4, 0.625))
     assert r.status == "ok"
     assert abs(r.Fx) < 1e-5 * MU * N                 # symmetric in y: no Fx
-    assert -r.Fy / (MU * N) == pytest.approx(0.607, abs=0.01)   # grid-refined value 0.604
+    # grid-refined value (128 x 128 over +-1.1 a, b): 0.620; extrapolated 0.623
+    assert -r.Fy / (MU * N) == pytest.approx(0.622, abs=0.02)
     r = solve(gap, dx, dy, (0.0, 0.0, 0.625))
     assert r.status == "ok" and r.Fy < 0
 
 
 @pytest.mark.slow
 def test_grid_refinement_under_spin():
-    """Forces converge with the grid: the three finest of 16..48 elements across agree within
-    1 % of mu N (Fy and Mz / a), and the coarsest is already within 3 %."""
+    """Forces converge with the grid (first order): the three finest of 16..96 elements across
+    agree within 1 % of mu N (Fy and Mz / a), and 16 elements are within 5 % of 96."""
     f = []
-    for n in (16, 24, 34, 48):
+    for n in (16, 48, 64, 96):
         gap, dx, dy, h = ellipse_grid(8e-3, 4e-3, n)
         r = solve(gap, dx, dy, (0.0, -6.25e-4, 0.625))
         assert r.status == "ok"
         f.append((r.Fy / (MU * N), r.Mz / (MU * N * 8e-3)))
     f = np.array(f)
     assert np.ptp(f[1:, 0]) < 0.01 and np.ptp(f[1:, 1]) < 0.01
-    assert abs(f[0, 0] - f[-1, 0]) < 0.03
+    assert np.all(np.diff(f[:, 0]) < 0)          # monotone approach from below
+    assert abs(f[0, 0] - f[-1, 0]) < 0.05
 
 
 def test_coarse_grid_spin_force():

@@ -122,6 +122,9 @@ def _run_grid(model, kind, pt, pose, prof, force_mode, load, xi, eta, phi, mu, e
             Y[i, j] = (j - (ny - 1) * 0.5) * dy + y_off
     fn = load if force_mode else 0.0
     pen = 0.0 if force_mode else load
+    # the grid is centred y_off from the point along y_L; the models take the rigid slip
+    # (xi - phi y, eta + phi x) about the grid's centre, so the creepage moves there too
+    xi = xi - phi * y_off
     if model == KP:
         o = ws[7]
         st = kp(gap, dx, dy, e_star, G, nu, fn, pen, -1.0, mu, xi, eta, phi, tab_g, tab_v,

@@ -44,25 +44,32 @@ def solve_wheel(cg, side, vertical_load, creepage=None, mu=0.3, material=STEEL, 
                 gap="asymmetric", dx=None, dy=None):
     """All contact points of one wheel (``side`` "left" | "right") of ContactGeometry ``cg``
     under the vertical wheel load [N]; other arguments as :func:`solve_contact` (creepage None:
-    each point's kinematic creepages). Returns a WheelContact."""
+    each point's kinematic creepages). The vertical force on the wheelset, creep forces
+    included, carries the load (as :func:`wheel_kernels.solve_side`). Returns a WheelContact."""
     if side not in ("left", "right"):
         raise WrdynError(f"side must be 'left' or 'right', got {side!r}")
     pts = cg.left if side == "left" else cg.right
-    fn = normal_forces(pts, vertical_load, material)
-    results = []
-    force = np.zeros(3)
-    moment = np.zeros(3)
-    for p, f in zip(pts, fn):
-        if f <= 0:
-            from .result import ContactResult
-            r = ContactResult.no_contact(model)
-            r.track_force, r.track_moment = np.zeros(3), np.zeros(3)
-        else:
-            r = solve_contact(p, normal_force=f, creepage=creepage, mu=mu, material=material,
-                              model=model, gap=gap, dx=dx, dy=dy)
-        results.append(r)
-        force += r.track_force
-        moment += r.track_moment
+    q = check_positive("vertical_load", vertical_load)
+    qn = q
+    for _ in range(wk.LOAD_ITER):
+        fn = normal_forces(pts, qn, material)
+        results = []
+        force = np.zeros(3)
+        moment = np.zeros(3)
+        for p, f in zip(pts, fn):
+            if f <= 0:
+                from .result import ContactResult
+                r = ContactResult.no_contact(model)
+                r.track_force, r.track_moment = np.zeros(3), np.zeros(3)
+            else:
+                r = solve_contact(p, normal_force=f, creepage=creepage, mu=mu,
+                                  material=material, model=model, gap=gap, dx=dx, dy=dy)
+            results.append(r)
+            force += r.track_force
+            moment += r.track_moment
+        if not force[2] > 0 or abs(force[2] - q) <= wk.LOAD_TOL * q:
+            break
+        qn *= q / force[2]
     return WheelContact(side, list(pts), results, force, moment, float(vertical_load))
 
 

@@ -1,6 +1,6 @@
 """njit kernels: a wheel's contact points together, forces on the wheelset, and batches.
 
-* :func:`load_split`: a wheel's vertical load Q shared by its contact points through one rigid
+* :func:`load_split`: a wheel's normal load shared by its contact points through one rigid
   vertical approach d of the wheel: point i (vertical gap g_i, normal component n_z,i) carries
   Fn_i = K_i ((d - g_i) n_z,i)^1.5 (Hertz on its A, B), and sum Fn_i n_z,i = Q (Newton from the
   right on the convex, increasing sum: monotone convergence).
@@ -82,23 +82,17 @@ def track_load(pt, sgn, dy_s, zc, fn, fx, fy, mz, out6):
     out6[5] = sgn * (rx * Fy - ry * Fx + mz * nz_)
 
 
+LOAD_TOL = 1e-4      # |Fz - Q| / Q at which the vertical balance of a wheel is accepted
+LOAD_ITER = 6        # load updates at most (two suffice on the tread, three at the flange)
+
+
 @kernel
-def solve_side(pts, n, sgn, pose, prof, kind, model, force_mode, Q, creep, mu, mat, thr, dxy,
-               resn, tab_g, tab_v, ws, grids, grids2, fn, pout, wout):
-    """All points of one wheel: under its vertical load Q [N] (force_mode; split by
-    :func:`load_split`), else each point pressed by its own interpenetration (the pose's
-    negative gap); creepages creep[n, 3]; per-point results pout[n, PO_SIZE], wheel totals
-    wout[WH_SIZE]. A wheel none of whose points touches has status NO_CONTACT."""
+def _solve_points(pts, n, sgn, pose, prof, kind, model, force_mode, creep, mu, mat, thr, dxy,
+                  resn, tab_g, tab_v, ws, grids, grids2, fn, pout, wout):
+    """Every point of a wheel at its normal force fn[i] (force_mode) or interpenetration;
+    sums the wheel's totals into wout. Returns the worst point status."""
     for k in range(WH_SIZE):
         wout[k] = 0.0
-    if n == 0:
-        wout[WH_STATUS] = NO_CONTACT
-        return NO_CONTACT
-    if force_mode:
-        load_split(pts, n, Q, mat[0], ws[12][10:18], fn)
-    else:
-        for i in range(n):
-            fn[i] = 1.0 if pts[i, PT_GAP] < 0.0 else 0.0
     six = ws[11][56:62]
     st = OK
     for i in range(n):
@@ -120,6 +114,42 @@ def solve_side(pts, n, sgn, pose, prof, kind, model, force_mode, Q, creep, mu, m
         for k in range(6):
             wout[k] += six[k]
         wout[WH_FN] += pout[i, PO_FN]
+    return st
+
+
+@kernel
+def solve_side(pts, n, sgn, pose, prof, kind, model, force_mode, Q, creep, mu, mat, thr, dxy,
+               resn, tab_g, tab_v, ws, grids, grids2, fn, pout, wout):
+    """All points of one wheel: under its vertical load Q [N] (force_mode), else each point
+    pressed by its own interpenetration (the pose's negative gap); creepages creep[n, 3];
+    per-point results pout[n, PO_SIZE], wheel totals wout[WH_SIZE]. A wheel none of whose
+    points touches has status NO_CONTACT.
+
+    Under a load, the vertical force on the wheelset, normal AND tangential parts, carries Q:
+    the normal load Qn shared by :func:`load_split` is updated as Qn <- Qn Q / Fz until
+    |Fz - Q| <= LOAD_TOL Q (exact when the creep forces scale with the normal force; at flange
+    contact the lateral creep force's vertical part is a third of Q and more)."""
+    if n == 0:
+        for k in range(WH_SIZE):
+            wout[k] = 0.0
+        wout[WH_STATUS] = NO_CONTACT
+        return NO_CONTACT
+    if force_mode:
+        qn = Q
+        st = OK
+        for _ in range(LOAD_ITER):
+            load_split(pts, n, qn, mat[0], ws[12][10:18], fn)
+            st = _solve_points(pts, n, sgn, pose, prof, kind, model, force_mode, creep, mu, mat,
+                               thr, dxy, resn, tab_g, tab_v, ws, grids, grids2, fn, pout, wout)
+            fz = wout[WH_FZ]
+            if st == BAD_INPUT or not (fz > 0.0) or abs(fz - Q) <= LOAD_TOL * Q:
+                break
+            qn *= Q / fz
+    else:
+        for i in range(n):
+            fn[i] = 1.0 if pts[i, PT_GAP] < 0.0 else 0.0
+        st = _solve_points(pts, n, sgn, pose, prof, kind, model, force_mode, creep, mu, mat,
+                           thr, dxy, resn, tab_g, tab_v, ws, grids, grids2, fn, pout, wout)
     wout[WH_NPTS] = n
     if wout[WH_FN] == 0.0 and st == OK:
         st = NO_CONTACT

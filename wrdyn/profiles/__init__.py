@@ -25,9 +25,9 @@ def from_points(kind, y, z, name="points", smoothing=0.0):
     if kind not in ("wheel", "rail"):
         raise WrdynError(f"kind must be 'wheel' or 'rail', got {kind!r}")
     y, z = trim_and_check(np.asarray(y, float), np.asarray(z, float), name)
-    y, z, raw = move_to_origin(kind, y, z, (y.copy(), z.copy()), name)
+    y, z, raw, datum = move_to_origin(kind, y, z, (y.copy(), z.copy()), name)
     bp, coef = profile_spline(kind, y, z, smoothing)
-    return Profile(kind, name, "arrays", y, z, bp, coef, raw)
+    return Profile(kind, name, "arrays", y, z, bp, coef, raw, datum)
 
 
 def _load(name_or_path, kind, **kw):

@@ -34,7 +34,10 @@ class Profile:
 
     Attributes: ``kind`` ("wheel" | "rail"), ``name``, ``source`` (definition or file),
     ``y``, ``z`` [m] (the points the spline was built from), ``bp``, ``coef`` (spline),
-    ``outline`` (the points before steep faces were cut, used to find a rail's gauge point).
+    ``outline`` (the points before steep faces were cut, used to find a rail's gauge point),
+    ``datum`` (y, z) [m]: where the file's (or definition's) own origin lies in wrdyn's
+    coordinates, so that a file coordinate is ``y_file = y - datum[0]`` (a rail file whose
+    origin is not its highest point, as the Manchester benchmark's UIC60, has datum != 0).
     """
 
     kind: str
@@ -45,6 +48,7 @@ class Profile:
     bp: np.ndarray
     coef: np.ndarray
     outline: tuple = None     # (y, z) before steep faces were cut (rail gauge point) [m]
+    datum: tuple = (0.0, 0.0)  # the source's own origin in wrdyn's coordinates [m]
     _pp: PPoly = field(init=False, repr=False)
 
     def __post_init__(self):
@@ -164,12 +168,14 @@ def trim_and_check(y, z, source, lines=None):
 
 def move_to_origin(kind, y, z, raw, source):
     """Shift points and outline to wrdyn's origin: wheel z(0) = 0 at the tape circle y = 0;
-    rail: its highest point at (0, 0). Returns (y, z, raw)."""
+    rail: its highest point at (0, 0). Returns (y, z, raw, datum): datum the source's origin
+    in the new coordinates."""
     if kind == "wheel":
         if not (y[0] <= 0.0 <= y[-1]):
             raise WrdynError(f"{source}: wheel profile does not reach its tape circle y = 0 "
                              f"(covers {y[0]*1e3:.1f} .. {y[-1]*1e3:.1f} mm)")
         z0 = np.interp(0.0, y, z)
-        return y, z - z0, (raw[0], raw[1] - z0)
+        return y, z - z0, (raw[0], raw[1] - z0), (0.0, float(-z0))
     i = int(np.argmax(z))
-    return y - y[i], z - z[i], (raw[0] - y[i], raw[1] - z[i])
+    return (y - y[i], z - z[i], (raw[0] - y[i], raw[1] - z[i]),
+            (float(-y[i]), float(-z[i])))

@@ -190,9 +190,9 @@ def read_profile(path, kind, units="auto", smoothing=1.0e-3):
     y, z = trim_and_check(y, z, source, nums)
     if orient != "auto":
         _orient_check_only(kind, y, z, source)
-    y, z, raw = move_to_origin(kind, y, z, raw, source)
+    y, z, raw, datum = move_to_origin(kind, y, z, raw, source)
     bp, coef = profile_spline(kind, y, z, smoothing)
-    return Profile(kind, path.stem, source, y, z, bp, coef, raw)
+    return Profile(kind, path.stem, source, y, z, bp, coef, raw, datum)
 
 
 def _orient_check_only(kind, y, z, source):
