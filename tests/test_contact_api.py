@@ -36,14 +36,13 @@ def test_every_model_runs_over_the_range(uic):
     ok = out["status"][:, :3] == 0            # hertz-fastsim, kp and auto: always ok
     assert ok[:, :2].all() and (out["status"][:, 3] == 0).all()
     assert (out["status"][:, 2] == 0).all()   # the exact solver converges, flange points too
-    # vertical load: the normal components carry Q (load_split); on the tread the creep forces
-    # tilt the vertical force by less than 2 % (at the flange they add to it: Nadal)
-    tread = (np.abs(dy.ravel()) <= 4e-3) & (yaw.ravel() == 0)
-    assert np.allclose(out["force"][tread][..., 2], Q, rtol=0.02)
-    assert (out["force"][..., 2] > 0.5 * Q).all()
-    # a position's models share the geometry: same number of points, same normal forces
+    # vertical load: normal and creep forces together carry Q, every model, flange contact too
+    assert np.allclose(out["force"][..., 2], Q, rtol=2e-4)
+    # a position's models share the geometry: same number of points; on the tread at yaw 0
+    # their normal forces differ only by the creep forces' small vertical part
     assert (out["n_points"] == out["n_points"][:, :1]).all()
-    assert np.allclose(out["Fn"][:, 0], out["Fn"][:, 1])
+    tread = (np.abs(dy.ravel()) <= 4e-3) & (yaw.ravel() == 0)
+    assert np.allclose(out["Fn"][tread, 0], out["Fn"][tread, 1], rtol=0.02)
 
 
 def test_exact_converges_on_every_seed_point(seed):
@@ -66,7 +65,8 @@ def test_mirror_symmetry(uic):
     # pressure node exactly on the grid edge): area 1.6 %, creep force 0.2 % of mu N (measured)
     for key in ("Fx", "Fy"):
         assert np.allclose(a[key][:, 1, 0], b[key][:, 1, 1], atol=5e-3 * MU * Q), key
-    assert np.allclose(a["Fn"][:, 1, 0], b["Fn"][:, 1, 1], rtol=1e-9)
+    # Fn carries the load with the creep forces' vertical part, so it inherits their 0.2 %
+    assert np.allclose(a["Fn"][:, 1, 0], b["Fn"][:, 1, 1], rtol=1e-5)
     for key in ("area", "pmax"):
         assert np.allclose(a[key][:, 1, 0], b[key][:, 1, 1], rtol=0.03), key
     S = np.array([1.0, -1.0, 1.0])
@@ -97,7 +97,7 @@ def test_load_split_two_points(uic):
          for p, f in zip(cg.right, fn)]
     assert d[0] == pytest.approx(d[1], rel=1e-9)
     w = wrdyn.solve_wheel(cg, "right", Q, mu=MU, model="kp")
-    assert w.force[2] == pytest.approx(Q, rel=0.02)
+    assert w.force[2] == pytest.approx(Q, rel=2e-4)      # creep forces' vertical part included
     assert np.allclose(w.force, sum(r.track_force for r in w.results))
 
 
@@ -112,8 +112,9 @@ def test_hertz_fastsim_is_hertz_on_the_point(seed):
 
 
 def test_seed_cases_models_agree_where_they_should(seed):
-    """The seed's four shifts: KP within 3 % of mu N of the exact solution; Hertz-FASTSIM
-    misses the dy = 6 mm flange-root patch by far more (the case the switch exists for)."""
+    """The seed's four shifts: KP within 3 % of mu N of the exact solution, Hertz-FASTSIM
+    within 2 % (at dy = 6 mm too: the 21 % it seemed to miss there was the exact solver's rigid
+    slip taken about its offset grid's centre, fixed)."""
     errs = {}
     for dy in (-2e-3, 0.0, 3e-3, 6e-3):
         cg = seed.contact_geometry(dy, 0.0)
@@ -126,8 +127,7 @@ def test_seed_cases_models_agree_where_they_should(seed):
         errs[dy] = {m: max(abs(v.Fx - ex.Fx), abs(v.Fy - ex.Fy)) / (MU * Q) for m, v in r.items()}
         assert errs[dy]["kp"] < 0.03, (dy, errs[dy])
         assert abs(r["kp"].area / ex.area - 1) < 0.25
-    assert errs[6e-3]["hertz-fastsim"] > 0.1
-    assert errs[-2e-3]["hertz-fastsim"] < 0.02
+    assert max(e["hertz-fastsim"] for e in errs.values()) < 0.02
 
 
 def test_auto_reports_choice_and_blend_is_continuous(seed):
@@ -204,8 +204,7 @@ def test_cli_contact_json_sweep_and_plot(tmp_path, capsys):
     assert len(rows) == 11 and [r["dy"] for r in rows][0] == pytest.approx(-3e-3)
     for r in rows:
         assert set(r) >= {"left", "right", "left_wheel", "right_wheel"}
-        nz = [np.cos(p["contact_angle"]) for p in r["right"]]
-        assert sum(p["Fn"] * c for p, c in zip(r["right"], nz)) == pytest.approx(83.3e3, rel=1e-3)
+        assert r["right_wheel"]["force"][2] == pytest.approx(83.3e3, rel=2e-4)
     assert png.stat().st_size > 10_000
     assert main(["contact", "--dy-mm", "3", "--yaw-mrad", "5"]) == 0
     text = capsys.readouterr().out

@@ -114,8 +114,9 @@ def exact_solve(gap, dx, dy, G, nu, force_mode, target, xi, eta, phi, mu, normal
                 stick, out):
     """Exact solution on gap[nx, ny] [m] (spacings dx, dy [m]); G [Pa], nu [-];
     force_mode: target is the normal force [N], else the penetration [m]; dense_max: largest
-    contact-element count for the dense steady-rolling operator (0: always FFT); warm: qx, qy
-    hold a previous traction solution on this grid to start the tangential problem from;
+    contact-element count for the dense steady-rolling operator (0: always FFT); warm: p and
+    qx, qy hold a previous solution on this grid to start the normal and tangential problems
+    from;
     spin_shift: see :data:`steady_rolling.SPIN_SHIFT`.
     Writes the grids and out (see the module doc); returns the status of the worse of the two
     problems."""
@@ -161,7 +162,8 @@ def exact_solve(gap, dx, dy, G, nu, force_mode, target, xi, eta, phi, mu, normal
     po = ng[5][:n].reshape((nx, ny))
     ninfo = ws[23][:3]
     st = polonsky_keer(gap, dx, dy, kzz, hzz, rev0, tw0, rev1, tw1, buf, col, fft, force_mode,
-                       target, normal_tol, max_iter, p, u, g, t, r, c, po, ninfo, dense, row)
+                       target, normal_tol, max_iter, p, u, g, t, r, c, po, ninfo, dense, row,
+                       warm)
     out[EX_PEN] = ninfo[0]
     out[EX_NIT] = ninfo[1]
     for i in range(nx):

@@ -45,10 +45,11 @@ def dense_matrix(k, nx, ny, out):
 
 @kernel
 def polonsky_keer(h, hx, hy, k, khat, rev0, tw0, rev1, tw1, buf, col, fft, prescribe_force,
-                  target, tol, maxit, p, u, g, t, r, c, po, info, dense, row):
+                  target, tol, maxit, p, u, g, t, r, c, po, info, dense, row, warm=False):
     """Solve the normal problem; p, u [nx, ny] outputs; g, t, r, c, po workspace.
 
-    prescribe_force: target is the total force [N], else the penetration [m].
+    prescribe_force: target is the total force [N], else the penetration [m]. warm: p holds
+    a previous pressure on this grid to start from (scaled to the target force).
     info = (penetration, iterations, final change). dense: the grid's dense influence matrix
     (:func:`dense_matrix`) for small grids, or a 1 x 1 dummy; row: complex [P1] FFT work
     vector. Returns a status.
@@ -70,9 +71,16 @@ def polonsky_keer(h, hx, hy, k, khat, rev0, tw0, rev1, tw1, buf, col, fft, presc
                 u[i, j] = 0.0
         info[0] = target
         return NO_CONTACT
+    pw = 0.0
+    if warm and prescribe_force:
+        for i in range(nx):
+            for j in range(ny):
+                pw += max(p[i, j], 0.0) * da
     for i in range(nx):
         for j in range(ny):
-            if prescribe_force:
+            if pw > 0.0:
+                p[i, j] = max(p[i, j], 0.0) * target / pw
+            elif prescribe_force:
                 p[i, j] = target / (n * da)
             else:   # start from the rigid interpenetration, scaled to a modest pressure
                 p[i, j] = 1e3 * max(target - h[i, j], 0.0) / (target - hmin)

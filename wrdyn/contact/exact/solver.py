@@ -28,8 +28,9 @@ def exact(gap, dx, dy, material, normal_force, penetration, creepage, mu,
     The workspace is cached per grid shape and reused between calls: call it from one
     thread per process (Dask workers are processes; run parallel sweeps that way).
     dense_max: contact elements up to which steady rolling forms the dense operator.
-    warm_start: a previous ContactResult on a grid of the same shape; the tangential solver
-    starts from its tractions (its slip and adhesion sets follow from them).
+    warm_start: a previous ContactResult on a grid of the same shape; the normal solver starts
+    from its pressure (prescribed load), the tangential one from its tractions (its slip and
+    adhesion sets follow from them).
     spin_shift: elements upstream at which the spin's rigid slip is taken (a discretisation
     choice, benchmarks/spin_discretisation.py).
     """
@@ -43,6 +44,8 @@ def exact(gap, dx, dy, material, normal_force, penetration, creepage, mu,
                              f"{(nx, ny)}: warm starts need the same grid")
         qx[:] = warm_start.tx
         qy[:] = warm_start.ty
+        if warm_start.pressure is not None:
+            p[:] = warm_start.pressure
     out = np.zeros(ek.EX_SIZE)
     force_mode = normal_force is not None
     xi, eta, phi = creepage
