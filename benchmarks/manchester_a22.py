@@ -69,7 +69,8 @@ def run(ws, cases=None, model="exact"):
                 pts.append({"y_rail": p.y_rail, "y_wheel": p.y_wheel, "y_centroid": yc,
                             "contact_angle": p.contact_angle, "rolling_radius": p.rolling_radius,
                             "xi": p.creepage[0], "eta": p.creepage[1], "phi": p.creepage[2],
-                            "Fn": r.Fn, "Fx": r.Fx, "Fy": r.Fy, "status": r.status})
+                            "Fn": r.Fn, "Fx": r.Fx, "Fy": r.Fy, "Mz": r.Mz, "area": r.area,
+                            "status": r.status})
             rows.append({"case": c["case"], "dy": c["dy"], "yaw": c["yaw"], "side": side,
                          "roll": cg.roll, "roll_ref": c["roll"], "points": pts,
                          "force": w.force.tolist(), "ref": c[side]})
@@ -107,6 +108,9 @@ def compare(row, ws):
          "creep": (xi, eta, phi), "creep_c": (xi - phi * yc, eta, phi), "creep_ref": ref_creep,
          "F": (wp["Fn"], wp["Fx"], wp["Fy"]), "F_ref": (rp["Fn"], -rp["Fx"], -rp["Fs"]),
          "force_err": max(abs(wp["Fx"] + rp["Fx"]), abs(wp["Fy"] + rp["Fs"])) / mu_n,
+         # spin moment about CONTACT's reference point (y_L offset from wrdyn's point)
+         "Mz": wp["Mz"] + (y_ref - wp["y_rail"]) / np.cos(wp["contact_angle"]) * wp["Fx"],
+         "Mz_ref": -rp["Mn"],
          "status": wp["status"]}
     # well defined: one compact patch on both sides, its centre within 1 mm of the first touch
     # (farther, the patch spans the tread-to-gauge jump of S1002/UIC60 and the linear transfer
