@@ -150,3 +150,24 @@ def test_warm_start_gives_the_same_solution_with_fewer_products():
     assert warm.info["products"] < cold.info["products"]
     with pytest.raises(wrdyn.WrdynError, match="warm_start"):
         solve(gap[:-1], dx, dy, (1e-4, 0, 0), warm_start=a)
+
+
+def test_hertzian_bank_design_and_a_sample_converges():
+    """The 3220-case design (5 shapes x 4 spins x 7 directions x 23 magnitudes up to 12 times
+    saturation); every 23rd case on a 16 x 16 grid converges (benchmarks/bench_spin_bank.py
+    runs all 3220)."""
+    from wrdyn.contact.bank import bank_gap, hertzian_bank
+    cases = hertzian_bank()
+    assert len(cases) == 3220
+    assert {c.a_over_b for c in cases} == {0.2, 0.5, 1.0, 2.0, 5.0}
+    assert max(c.magnitude for c in cases) == pytest.approx(12.0)
+    gaps = {}
+    for c in cases[::23]:
+        if c.a_over_b not in gaps:
+            gaps[c.a_over_b] = bank_gap(c.a_over_b, 16)
+        gap, dx, dy, h = gaps[c.a_over_b]
+        assert h.a / h.b == pytest.approx(c.a_over_b, rel=1e-6)
+        r = solve_patch(gap, dx, dy, MAT, normal_force=82e3, creepage=c.creepage, mu=0.3,
+                        model="exact")
+        assert r.status == "ok", c
+        assert np.hypot(r.Fx, r.Fy) <= 0.3 * 82e3 * (1 + 1e-9)
