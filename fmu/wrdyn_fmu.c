@@ -19,7 +19,14 @@
 
 extern long long wrdyn_step(double *inp, double *par, double *out, double *mem);
 
+/* FMI 2.0 states as far as they matter here (bit masks, for the checks in enter()) */
+enum { S_INSTANTIATED = 1, S_INIT = 2, S_RUNNING = 4, S_TERMINATED = 8 };
+#define S_ANY (S_INSTANTIATED | S_INIT | S_RUNNING | S_TERMINATED)
+#define WRDYN_MAGIC 0x57524459
+
 typedef struct {
+    int magic;              /* WRDYN_MAGIC while the instance lives */
+    int fmi_state;
     double inp[N_IN], par[N_PAR], out[N_OUT];
     double *mem;
     int dirty;
@@ -49,6 +56,24 @@ static void logmsg(Instance *c, fmi2Status st, const char *cat, const char *fmt,
     c->cb.logger(c->cb.componentEnvironment, c->name, st, cat, "%s", buf);
 }
 
+static const char *state_name(int st) {
+    return st == S_INSTANTIATED ? "instantiated" : st == S_INIT ? "initialization mode"
+         : st == S_RUNNING ? "step / event / continuous-time mode" : "terminated";
+}
+
+/* the instance behind c, or NULL (with a logged message) when c is not a live instance or the
+   call is not allowed in its state: the caller then answers fmi2Error, the state unchanged */
+static Instance *enter(fmi2Component c, int allowed, const char *fn) {
+    Instance *s = (Instance *)c;
+    if (!s || s->magic != WRDYN_MAGIC) return NULL;
+    if (!(s->fmi_state & allowed)) {
+        logmsg(s, fmi2Error, "logStatusError", "%s is not allowed in state %s", fn,
+               state_name(s->fmi_state));
+        return NULL;
+    }
+    return s;
+}
+
 static fmi2Status compute(Instance *c) {
     long long st;
     if (!c->dirty) return c->status == 3 ? fmi2Error : fmi2OK;
@@ -58,16 +83,23 @@ static fmi2Status compute(Instance *c) {
     if (st == 3) {
         int k;
         for (k = 0; k < N_IN; k++)
-            if (!isfinite(c->inp[k])) {
-                logmsg(c, fmi2Error, "logStatusError", "input %s is %g: inputs must be finite",
-                       IN_NAMES[k], c->inp[k]);
+            if (!isfinite(c->inp[k]) || c->inp[k] < IN_LO[k] || c->inp[k] > IN_HI[k]) {
+                logmsg(c, fmi2Error, "logStatusError",
+                       "input %s is %g: it must be finite and within [%g, %g]", IN_NAMES[k],
+                       c->inp[k], IN_LO[k], IN_HI[k]);
+                return fmi2Error;
+            }
+        for (k = 0; k < N_PAR; k++)
+            if (!isfinite(c->par[k]) || c->par[k] < PAR_LO[k] || c->par[k] > PAR_HI[k]) {
+                logmsg(c, fmi2Error, "logStatusError",
+                       "parameter %s is %g: it must be finite and within [%g, %g]",
+                       PAR_NAMES[k], c->par[k], PAR_LO[k], PAR_HI[k]);
                 return fmi2Error;
             }
         logmsg(c, fmi2Error, "logStatusError",
-               "bad input: check loads > 0 (normal_mode 0), ws.vx > 0, |ws.yaw| <= 0.2 rad, "
-               "mu > 0, E > 0, 0 <= nu < 0.5, dx >= 0, model 0-3, gap 0-2, normal_mode 0-1 "
-               "(load.left %g, load.right %g, ws.vx %g, mu %g)", c->inp[IN_LOAD_LEFT],
-               c->inp[IN_LOAD_RIGHT], c->inp[IN_VX], c->par[0]);
+               "bad input: normal_mode 0 needs load.left > 0 and load.right > 0 (got %g, %g), "
+               "and the wheelset must reach both rails (ws.y %g m)", c->inp[IN_LOAD_LEFT],
+               c->inp[IN_LOAD_RIGHT], c->inp[0]);
         return fmi2Error;
     }
     if (st != 0 && c->logging)
@@ -112,8 +144,10 @@ const char *fmi2GetTypesPlatform(void) { return fmi2TypesPlatform; }
 const char *fmi2GetVersion(void) { return fmi2Version; }
 
 fmi2Status fmi2SetDebugLogging(fmi2Component c, fmi2Boolean on, size_t n, const fmi2String cats[]) {
+    Instance *s = enter(c, S_ANY, "fmi2SetDebugLogging");
     (void)n; (void)cats;
-    ((Instance *)c)->logging = on;
+    if (!s) return fmi2Error;
+    s->logging = on;
     return fmi2OK;
 }
 
@@ -130,38 +164,70 @@ fmi2Component fmi2Instantiate(fmi2String name, fmi2Type type, fmi2String guid,
     }
     c = (Instance *)calloc(1, sizeof(Instance));
     if (!c) return NULL;
+    c->magic = WRDYN_MAGIC;
+    c->fmi_state = S_INSTANTIATED;
     c->mem = (double *)malloc(sizeof(double) * (size_t)NMEM);
     if (!c->mem) { free(c); return NULL; }
     c->cb = *cb;
     c->logging = logging;
     snprintf(c->name, sizeof c->name, "%s", name ? name : "wrdyn");
-    if (!load_image(c, resources)) { free(c->mem); free(c); return NULL; }
+    if (!load_image(c, resources)) { c->magic = 0; free(c->mem); free(c); return NULL; }
     set_defaults(c);
     return c;
 }
 
 void fmi2FreeInstance(fmi2Component c) {
-    Instance *s = (Instance *)c;
+    Instance *s = enter(c, S_ANY, "fmi2FreeInstance");
     if (!s) return;
+    s->magic = 0;
     free(s->mem);
     free(s);
 }
 
 fmi2Status fmi2SetupExperiment(fmi2Component c, fmi2Boolean tol_def, fmi2Real tol, fmi2Real t0,
                                fmi2Boolean stop_def, fmi2Real stop) {
+    Instance *s = enter(c, S_INSTANTIATED, "fmi2SetupExperiment");
     (void)tol_def; (void)tol; (void)stop_def; (void)stop;
-    ((Instance *)c)->time = t0;
+    if (!s) return fmi2Error;
+    if (!isfinite(t0)) {
+        logmsg(s, fmi2Error, "logStatusError", "start time %g is not finite", t0);
+        return fmi2Error;
+    }
+    s->time = t0;
     return fmi2OK;
 }
-fmi2Status fmi2EnterInitializationMode(fmi2Component c) { (void)c; return fmi2OK; }
-fmi2Status fmi2ExitInitializationMode(fmi2Component c) { return compute((Instance *)c); }
-fmi2Status fmi2Terminate(fmi2Component c) { (void)c; return fmi2OK; }
-fmi2Status fmi2Reset(fmi2Component c) { set_defaults((Instance *)c); return fmi2OK; }
+fmi2Status fmi2EnterInitializationMode(fmi2Component c) {
+    Instance *s = enter(c, S_INSTANTIATED, "fmi2EnterInitializationMode");
+    if (!s) return fmi2Error;
+    s->fmi_state = S_INIT;
+    return fmi2OK;
+}
+fmi2Status fmi2ExitInitializationMode(fmi2Component c) {
+    Instance *s = enter(c, S_INIT, "fmi2ExitInitializationMode");
+    if (!s) return fmi2Error;
+    s->fmi_state = S_RUNNING;
+    return compute(s);
+}
+fmi2Status fmi2Terminate(fmi2Component c) {
+    Instance *s = enter(c, S_INIT | S_RUNNING, "fmi2Terminate");
+    if (!s) return fmi2Error;
+    s->fmi_state = S_TERMINATED;
+    return fmi2OK;
+}
+fmi2Status fmi2Reset(fmi2Component c) {
+    Instance *s = enter(c, S_ANY, "fmi2Reset");
+    if (!s) return fmi2Error;
+    set_defaults(s);
+    s->fmi_state = S_INSTANTIATED;
+    return fmi2OK;
+}
 
 fmi2Status fmi2GetReal(fmi2Component c, const fmi2ValueReference vr[], size_t n, fmi2Real v[]) {
-    Instance *s = (Instance *)c;
+    Instance *s = enter(c, S_ANY, "fmi2GetReal");
     size_t k;
-    fmi2Status st = compute(s);
+    fmi2Status st;
+    if (!s || (n && (!vr || !v))) return fmi2Error;
+    st = compute(s);
     for (k = 0; k < n; k++) {
         fmi2ValueReference r = vr[k];
         if (r < N_IN) v[k] = s->inp[r];
@@ -173,9 +239,11 @@ fmi2Status fmi2GetReal(fmi2Component c, const fmi2ValueReference vr[], size_t n,
 }
 
 fmi2Status fmi2GetInteger(fmi2Component c, const fmi2ValueReference vr[], size_t n, fmi2Integer v[]) {
-    Instance *s = (Instance *)c;
+    Instance *s = enter(c, S_ANY, "fmi2GetInteger");
     size_t k;
-    fmi2Status st = compute(s);
+    fmi2Status st;
+    if (!s || (n && (!vr || !v))) return fmi2Error;
+    st = compute(s);
     for (k = 0; k < n; k++) {
         fmi2ValueReference r = vr[k];
         if (r < N_PAR - N_RPAR) v[k] = (fmi2Integer)s->par[N_RPAR + r];
@@ -195,8 +263,9 @@ fmi2Status fmi2GetString(fmi2Component c, const fmi2ValueReference vr[], size_t 
 }
 
 fmi2Status fmi2SetReal(fmi2Component c, const fmi2ValueReference vr[], size_t n, const fmi2Real v[]) {
-    Instance *s = (Instance *)c;
+    Instance *s = enter(c, S_INSTANTIATED | S_INIT | S_RUNNING, "fmi2SetReal");
     size_t k;
+    if (!s || (n && (!vr || !v))) return fmi2Error;
     for (k = 0; k < n; k++) {
         fmi2ValueReference r = vr[k];
         if (r < N_IN) s->inp[r] = v[k];
@@ -208,8 +277,9 @@ fmi2Status fmi2SetReal(fmi2Component c, const fmi2ValueReference vr[], size_t n,
 }
 
 fmi2Status fmi2SetInteger(fmi2Component c, const fmi2ValueReference vr[], size_t n, const fmi2Integer v[]) {
-    Instance *s = (Instance *)c;
+    Instance *s = enter(c, S_INSTANTIATED | S_INIT | S_RUNNING, "fmi2SetInteger");
     size_t k;
+    if (!s || (n && (!vr || !v))) return fmi2Error;
     for (k = 0; k < n; k++) {
         if (vr[k] < N_PAR - N_RPAR) s->par[N_RPAR + vr[k]] = (double)v[k];
         else { logmsg(s, fmi2Error, "logStatusError", "Integer value reference %u cannot be set", vr[k]); return fmi2Error; }
@@ -229,8 +299,10 @@ fmi2Status fmi2SetString(fmi2Component c, const fmi2ValueReference vr[], size_t 
 
 /* FMU state: the vectors; the memory block is scratch (its grid cache is rebuilt as needed) */
 fmi2Status fmi2GetFMUstate(fmi2Component c, fmi2FMUstate *state) {
-    Instance *s = (Instance *)c;
-    State *t = *state ? (State *)*state : (State *)malloc(sizeof(State));
+    Instance *s = enter(c, S_ANY, "fmi2GetFMUstate");
+    State *t;
+    if (!s || !state) return fmi2Error;
+    t = *state ? (State *)*state : (State *)malloc(sizeof(State));
     if (!t) return fmi2Error;
     memcpy(t->inp, s->inp, sizeof t->inp);
     memcpy(t->par, s->par, sizeof t->par);
@@ -242,9 +314,9 @@ fmi2Status fmi2GetFMUstate(fmi2Component c, fmi2FMUstate *state) {
     return fmi2OK;
 }
 fmi2Status fmi2SetFMUstate(fmi2Component c, fmi2FMUstate state) {
-    Instance *s = (Instance *)c;
+    Instance *s = enter(c, S_ANY, "fmi2SetFMUstate");
     State *t = (State *)state;
-    if (!t) return fmi2Error;
+    if (!s || !t) return fmi2Error;
     memcpy(s->inp, t->inp, sizeof t->inp);
     memcpy(s->par, t->par, sizeof t->par);
     memcpy(s->out, t->out, sizeof t->out);
@@ -302,8 +374,14 @@ fmi2Status fmi2GetRealOutputDerivatives(fmi2Component c, const fmi2ValueReferenc
     return fmi2Error;
 }
 fmi2Status fmi2DoStep(fmi2Component c, fmi2Real t, fmi2Real h, fmi2Boolean no_prior) {
-    Instance *s = (Instance *)c;
+    Instance *s = enter(c, S_RUNNING, "fmi2DoStep");
     (void)no_prior;
+    if (!s) return fmi2Error;
+    if (!isfinite(t) || !isfinite(h) || h < 0.0) {
+        logmsg(s, fmi2Error, "logStatusError", "doStep(t=%g, h=%g): t must be finite, h >= 0",
+               t, h);
+        return fmi2Error;
+    }
     s->time = t + h;
     return compute(s);
 }
@@ -311,7 +389,9 @@ fmi2Status fmi2CancelStep(fmi2Component c) { (void)c; return fmi2Error; }
 fmi2Status fmi2GetStatus(fmi2Component c, const fmi2StatusKind k, fmi2Status *v) { (void)c; (void)k; *v = fmi2OK; return fmi2OK; }
 fmi2Status fmi2GetRealStatus(fmi2Component c, const fmi2StatusKind k, fmi2Real *v) {
     (void)k;
-    *v = ((Instance *)c)->time;
+    Instance *s = enter(c, S_ANY, "fmi2GetRealStatus");
+    if (!s || !v) return fmi2Error;
+    *v = s->time;
     return fmi2OK;
 }
 fmi2Status fmi2GetIntegerStatus(fmi2Component c, const fmi2StatusKind k, fmi2Integer *v) { (void)c; (void)k; (void)v; return fmi2Discard; }
@@ -342,7 +422,16 @@ fmi2Status fmi2CompletedIntegratorStep(fmi2Component c, fmi2Boolean no_set, fmi2
     *term = fmi2False;
     return fmi2OK;
 }
-fmi2Status fmi2SetTime(fmi2Component c, fmi2Real t) { ((Instance *)c)->time = t; return fmi2OK; }
+fmi2Status fmi2SetTime(fmi2Component c, fmi2Real t) {
+    Instance *s = enter(c, S_INIT | S_RUNNING, "fmi2SetTime");
+    if (!s) return fmi2Error;
+    if (!isfinite(t)) {
+        logmsg(s, fmi2Error, "logStatusError", "time %g is not finite", t);
+        return fmi2Error;
+    }
+    s->time = t;
+    return fmi2OK;
+}
 fmi2Status fmi2SetContinuousStates(fmi2Component c, const fmi2Real x[], size_t n) { (void)c; (void)x; return n ? fmi2Error : fmi2OK; }
 fmi2Status fmi2GetDerivatives(fmi2Component c, fmi2Real d[], size_t n) { (void)c; (void)d; return n ? fmi2Error : fmi2OK; }
 fmi2Status fmi2GetEventIndicators(fmi2Component c, fmi2Real e[], size_t n) { (void)c; (void)e; return n ? fmi2Error : fmi2OK; }

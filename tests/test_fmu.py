@@ -199,3 +199,93 @@ def test_cli_build(tmp_path, capsys):
     names = {v.name: v for v in md.modelVariables}
     assert names["right.Fy"].unit == "N" and names["ws.omega"].unit == "rad/s"
     assert names["status"].type == "Integer" and names["model"].causality == "parameter"
+
+
+def test_abuse_every_input_and_parameter(fmu, capfd):
+    """NaN, +-Inf and out-of-range values in every input and parameter, zero and negative
+    speed, loads of 0 and 1e9: fmi2Error with a message naming the variable, and the instance
+    recovers (the next good step is ok and equals the twin)."""
+    s, vr = _slave(fmu)
+    ints = {n for n, *_ in V.INTEGER_PARAMETERS}
+    names = [n for n, *_ in V.INPUTS] + [n for n, *_ in V.REAL_PARAMETERS]
+    lo_hi = V.LIMITS
+    bad_count = 0
+    for name in names + sorted(ints):
+        lo, hi = lo_hi[name]
+        default = dict((n, v) for n, _, _, v in V.INPUTS + V.REAL_PARAMETERS).get(
+            name, dict((n, v) for n, _, v in V.INTEGER_PARAMETERS).get(name))
+        values = ([hi + 1, lo - 1, 10 ** 9] if name in ints else
+                  [float("nan"), float("inf"), -float("inf"), hi * 10 + 1, lo - 1 - abs(lo)])
+        for bad in values:
+            if name in ints:
+                s.setInteger([vr[name]], [int(bad)])
+            else:
+                s.setReal([vr[name]], [bad])
+            with pytest.raises(FMICallException):
+                s.doStep(0.0, 1e-3)
+            bad_count += 1
+            if name in ints:
+                s.setInteger([vr[name]], [int(default)])
+            else:
+                s.setReal([vr[name]], [default])
+            s.doStep(0.0, 1e-3)                      # recovers
+            assert s.getInteger([vr["status"]])[0] == 0
+    for speed in (0.0, -30.0):
+        s.setReal([vr["ws.vx"]], [speed])
+        with pytest.raises(FMICallException):
+            s.doStep(0.0, 1e-3)
+    s.setReal([vr["ws.vx"]], [83.3])
+    for load in (0.0, 1e9):
+        s.setReal([vr["load.left"]], [load])
+        with pytest.raises(FMICallException):
+            s.doStep(0.0, 1e-3)
+    s.setReal([vr["load.left"]], [83.3e3])
+    s.doStep(0.0, 1e-3)
+    ref = evaluate()
+    assert s.getReal([vr["right.Fy"]])[0] == pytest.approx(ref["right.Fy"], rel=1e-12)
+    assert bad_count >= 3 * (len(names) + len(ints))
+    log = capfd.readouterr()
+    log = log.out + log.err
+    for name in names + sorted(ints):              # every message names its variable
+        assert f" {name} is " in log, name
+    s.terminate()
+    s.freeInstance()
+
+
+def test_call_order_outside_the_state_machine(fmu):
+    """FMI 2.0 calls out of order get fmi2Error, the instance keeps its state and recovers."""
+    so, res, guid = unpacked(fmu)
+    md = fmpy.read_model_description(str(fmu[0]))
+    s = FMU2Slave(guid=md.guid, unzipDirectory=str(so.parents[2]),
+                  modelIdentifier=md.coSimulation.modelIdentifier, instanceName="order")
+    s.instantiate()
+    with pytest.raises(FMICallException):
+        s.doStep(0.0, 1e-3)                         # before initialisation
+    with pytest.raises(FMICallException):
+        s.exitInitializationMode()                  # not in initialisation mode
+    s.setupExperiment(startTime=0.0)
+    s.enterInitializationMode()
+    with pytest.raises(FMICallException):
+        s.setupExperiment(startTime=0.0)            # only when instantiated
+    with pytest.raises(FMICallException):
+        s.enterInitializationMode()                 # twice
+    s.exitInitializationMode()
+    with pytest.raises(FMICallException):
+        s.doStep(float("nan"), 1e-3)
+    with pytest.raises(FMICallException):
+        s.doStep(0.0, -1e-3)
+    s.doStep(0.0, 1e-3)                             # recovers
+    s.terminate()
+    with pytest.raises(FMICallException):
+        s.doStep(1e-3, 1e-3)                        # after terminate
+    with pytest.raises(FMICallException):
+        s.terminate()
+    s.reset()                                       # back to instantiated
+    s.setupExperiment(startTime=0.0)
+    s.enterInitializationMode()
+    s.exitInitializationMode()
+    s.doStep(0.0, 1e-3)
+    vr = {v.name: v.valueReference for v in md.modelVariables}
+    assert s.getInteger([vr["status"]])[0] == 0
+    s.terminate()
+    s.freeInstance()

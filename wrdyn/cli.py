@@ -9,43 +9,9 @@ import sys
 
 import numpy as np
 
+from .cli_common import Parser, range_mm as _range_mm, wheelset as _wheelset, \
+    wheelset_args as _wheelset_args
 from .errors import WrdynError
-
-SEED = dict(wheel="S1002CN", rail="CN60", gauge=1.435, back_to_back=1.353, radius=0.43,
-            inclination=1 / 40, gauge_height=0.014)
-
-
-def _range_mm(text):
-    """'a:b:step' in mm -> array [m] (inclusive of b)."""
-    try:
-        a, b, s = (float(v) for v in text.split(":"))
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"expected start:stop:step in mm, got {text!r}") from None
-    if s <= 0 or b < a:
-        raise argparse.ArgumentTypeError(f"need stop >= start and step > 0, got {text!r}")
-    return np.arange(a, b + 0.5 * s, s) * 1e-3
-
-
-def _wheelset_args(p):
-    g = p.add_argument_group("wheelset (defaults: the seed paper's S1002CN on CN60 at 1:40)")
-    g.add_argument("--wheel", default=SEED["wheel"], help="built-in wheel (S1002, S1002CN) or profile file")
-    g.add_argument("--rail", default=SEED["rail"], help="built-in rail (60E1/UIC60, CN60) or profile file")
-    g.add_argument("--gauge", type=float, default=SEED["gauge"], help="track gauge [m] (%(default)s)")
-    g.add_argument("--back-to-back", type=float, default=SEED["back_to_back"],
-                   help="distance of the wheels' inner faces [m] (%(default)s)")
-    g.add_argument("--radius", type=float, default=SEED["radius"], help="nominal rolling radius [m] (%(default)s)")
-    g.add_argument("--inclination", type=float, default=SEED["inclination"],
-                   help="rail inclination, tan of the cant [-] (%(default).4f = 1:40)")
-    g.add_argument("--gauge-height", type=float, default=SEED["gauge_height"],
-                   help="gauge measured this far below the rail top [m] (%(default)s)")
-
-
-def _wheelset(a):
-    from .geometry import Wheelset
-    return Wheelset(a.wheel, a.rail, gauge=a.gauge, back_to_back=a.back_to_back,
-                    nominal_radius=a.radius, rail_inclination=a.inclination,
-                    gauge_height=a.gauge_height)
-
 
 def _point_dict(p):
     return {"y_wheel": p.y_wheel, "y_rail": p.y_rail, "z_rail": p.z_rail, "x": p.x, "y": p.y,
@@ -93,7 +59,7 @@ def cmd_conicity(a):
 
 
 def build_parser():
-    p = argparse.ArgumentParser(
+    p = Parser(
         prog="wrdyn",
         description="wheel-rail rolling contact for railway vehicle dynamics.\n\n"
                     "Units: SI everywhere (m, rad, N, Pa, s; spin creepage 1/m), except options "
@@ -141,8 +107,8 @@ def _glue_ranges(argv):
 
 def main(argv=None):
     argv = sys.argv[1:] if argv is None else list(argv)
-    args = build_parser().parse_args(_glue_ranges(argv))
     try:
+        args = build_parser().parse_args(_glue_ranges(argv))
         return args.func(args)
     except WrdynError as e:
         print(f"wrdyn: error: {e}", file=sys.stderr)

@@ -51,7 +51,7 @@ def _point(p, r):
 
 
 def cmd_contact(a):
-    from .cli import _wheelset
+    from .cli_common import wheelset as _wheelset
     from .contact import solve_wheel
     from .errors import WrdynError
     from .material import Material

@@ -1,7 +1,8 @@
 """Elastic material of the (quasi-identical) wheel and rail."""
 from dataclasses import dataclass
 
-from .errors import WrdynError, check_finite, check_positive
+from .errors import WrdynError, check_finite, check_range
+from .limits import MODULUS_MAX, MODULUS_MIN
 
 
 @dataclass(frozen=True)
@@ -23,10 +24,10 @@ class Material:
         if (self.E is None) == (self.G is None):
             raise WrdynError(f"give exactly one of E and G, got E={self.E!r}, G={self.G!r}")
         if self.E is not None:
-            E = check_positive("E", self.E)
+            E = check_range("E", self.E, MODULUS_MIN, MODULUS_MAX, "Pa")
             G = E / (2.0 * (1.0 + nu))
         else:
-            G = check_positive("G", self.G)
+            G = check_range("G", self.G, MODULUS_MIN, MODULUS_MAX, "Pa")
             E = 2.0 * G * (1.0 + nu)
         object.__setattr__(self, "E", E)
         object.__setattr__(self, "G", G)

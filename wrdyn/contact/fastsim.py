@@ -1,7 +1,8 @@
 """FASTSIM on Hertzian patches: the Python API over :mod:`wrdyn.contact.fastsim_kernels`."""
 import numpy as np
 
-from ..errors import WrdynError, check_finite, check_positive
+from .. import limits
+from ..errors import WrdynError, check_choice
 from . import fastsim_kernels as fk
 from .kalker_coefficients import kalker_coefficients
 from .result import ContactResult
@@ -10,13 +11,8 @@ BOUNDS = {"parabolic": fk.BOUND_PARABOLIC, "elliptic": fk.BOUND_ELLIPTIC}
 
 
 def check_creepage(creepage):
-    """(xi, eta, phi) as finite floats, or WrdynError naming 'creepage'."""
-    try:
-        xi, eta, phi = creepage
-    except (TypeError, ValueError):
-        raise WrdynError(f"creepage must be (xi, eta, phi), got {creepage!r}") from None
-    return (check_finite("creepage xi", xi), check_finite("creepage eta", eta),
-            check_finite("creepage phi", phi))
+    """(xi, eta, phi) as floats within their ranges, or WrdynError naming 'creepage'."""
+    return limits.creepage(creepage)
 
 
 def fastsim(a, b, normal_force, creepage, mu, material, nx=20, ny=20, bound="parabolic",
@@ -28,16 +24,14 @@ def fastsim(a, b, normal_force, creepage, mu, material, nx=20, ny=20, bound="par
     (Hertz) pressure; single_flexibility: use Kalker's weighted single flexibility L for all
     three creepages. Returns a ContactResult (grids: element centres).
     """
-    a = check_positive("a", a)
-    b = check_positive("b", b)
-    n = check_positive("normal_force", normal_force)
-    mu = check_positive("mu", mu)
+    a = limits.semi_axis("a", a)
+    b = limits.semi_axis("b", b)
+    n = limits.force("normal_force", normal_force)
+    mu = limits.friction(mu)
+    limits.material(material)
+    nx, ny = limits.cells("nx", nx), limits.cells("ny", ny)
+    check_choice("bound", bound, ("parabolic", "elliptic"))
     xi, eta, phi = check_creepage(creepage)
-    if bound not in BOUNDS:
-        raise WrdynError(f"bound must be 'parabolic' or 'elliptic', got {bound!r}")
-    nx, ny = int(nx), int(ny)
-    if nx < 1 or ny < 1:
-        raise WrdynError(f"nx and ny must be >= 1, got nx={nx}, ny={ny}")
     c11, c22, c23 = kalker_coefficients(a / b, material.nu)
     grids = [np.empty((nx, ny)) for _ in range(8)]
     X, Y, P, PX, PY, SX, SY, ST = grids

@@ -3,7 +3,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..errors import WrdynError, check_positive
+from .. import limits
+from ..errors import WrdynError
 from . import hertz_kernels as hk
 
 
@@ -33,7 +34,7 @@ class HertzResult:
 
     def force_at(self, penetration):
         """Load-penetration law N = N0 (delta/delta0)^1.5 [N] for this geometry."""
-        return self.normal_force * (check_positive("penetration", penetration) / self.penetration) ** 1.5
+        return self.normal_force * (limits.penetration("penetration", penetration) / self.penetration) ** 1.5
 
 
 def hertz(A, B, normal_force, material):
@@ -41,11 +42,12 @@ def hertz(A, B, normal_force, material):
 
     Robust for a/b from 1/50 to 50 and beyond (Carlson integrals, associate integrals D, B).
     """
-    A = check_positive("A", A)
-    B = check_positive("B", B)
-    n = check_positive("normal_force", normal_force)
+    A = limits.curvature("A", A)
+    B = limits.curvature("B", B)
+    n = limits.force("normal_force", normal_force)
+    e_star = limits.material(material).E_star
     out = np.empty(hk.HZ_SIZE)
-    hk.hertz(A, B, n, material.E_star, out)
+    hk.hertz(A, B, n, e_star, out)
     pen = out[hk.HZ_PEN]
     return HertzResult(float(out[hk.HZ_AX]), float(out[hk.HZ_BY]), float(out[hk.HZ_P0]),
                        float(pen), float(1.5 * n / pen), n, A, B)
@@ -53,16 +55,22 @@ def hertz(A, B, normal_force, material):
 
 def hertz_from_penetration(A, B, penetration, material):
     """Hertz contact of curvatures A, B under a prescribed approach [m] (N ~ delta^1.5)."""
-    pen = check_positive("penetration", penetration)
+    pen = limits.penetration("penetration", penetration)
     ref = hertz(A, B, 1.0, material)
-    return hertz(A, B, (pen / ref.penetration) ** 1.5, material)
+    n = (pen / ref.penetration) ** 1.5
+    if not limits.FORCE_MIN <= n <= limits.FORCE_MAX:
+        raise WrdynError(f"penetration {penetration!r} m gives a normal force of {n:.3g} N on "
+                         f"these curvatures, outside [{limits.FORCE_MIN:g}, "
+                         f"{limits.FORCE_MAX:g}] N")
+    return hertz(A, B, n, material)
 
 
 def curvatures(a, b, normal_force, material):
     """Inverse Hertz problem: (A, B) [1/m] giving semi-axes a (x), b (y) [m] under the load."""
     out = np.empty(2)
-    st = hk.curvatures_from_semi_axes(check_positive("a", a), check_positive("b", b),
-                                      check_positive("normal_force", normal_force), material.E_star, out)
+    st = hk.curvatures_from_semi_axes(limits.semi_axis("a", a), limits.semi_axis("b", b),
+                                      limits.force("normal_force", normal_force),
+                                      limits.material(material).E_star, out)
     if st != 0:
         raise WrdynError(f"cannot invert Hertz for a={a!r}, b={b!r}")
     return float(out[0]), float(out[1])

@@ -1,7 +1,8 @@
 """``solve_patch``: one contact patch on an explicit gap grid (like CONTACT's module 3)."""
 import numpy as np
 
-from ..errors import WrdynError, check_positive
+from .. import limits
+from ..errors import WrdynError, check_choice, check_range
 from .fastsim import check_creepage, fastsim
 from .hertz import hertz, hertz_from_penetration
 from .kp import kp
@@ -9,13 +10,23 @@ from .kp import kp
 MODELS = ("fastsim", "hertz-fastsim", "kp", "exact")
 
 
+GAP_CELLS_MAX = 512     # cells per side of an explicit gap grid (memory of the exact solver)
+GAP_MAX = 1.0           # m: |gap| values
+
+
 def check_gap(gap):
-    g = np.asarray(gap, dtype=np.float64)
+    try:
+        g = np.asarray(gap, dtype=np.float64)
+    except (TypeError, ValueError):
+        raise WrdynError(f"gap must be a 2-D grid of numbers [m], got {type(gap).__name__}") from None
     if g.ndim != 2 or g.shape[0] < 3 or g.shape[1] < 3:
         raise WrdynError(f"gap must be a 2-D grid of at least 3 x 3 values [m], got shape {g.shape}")
-    if not np.isfinite(g).all():
-        i, j = np.argwhere(~np.isfinite(g))[0]
-        raise WrdynError(f"gap[{i}, {j}] is {g[i, j]!r}: the gap must be finite")
+    if max(g.shape) > GAP_CELLS_MAX:
+        raise WrdynError(f"gap grid {g.shape} exceeds {GAP_CELLS_MAX} cells per side")
+    if not (np.isfinite(g) & (np.abs(g) <= GAP_MAX)).all():
+        i, j = np.argwhere(~(np.isfinite(g) & (np.abs(g) <= GAP_MAX)))[0]
+        raise WrdynError(f"gap[{i}, {j}] is {g[i, j]!r}: the gap must be finite, within "
+                         f"+-{GAP_MAX:g} m")
     return g
 
 
@@ -43,27 +54,25 @@ def solve_patch(gap, dx, dy, material, normal_force=None, penetration=None,
     warm_start (exact only): a previous ContactResult on a grid of the same shape to start
     the tangential solver from (sweeps, time integration).
     """
-    if model not in MODELS:
-        raise WrdynError(f"model must be one of {', '.join(MODELS)}, got {model!r}")
+    check_choice("model", model, MODELS)
+    limits.material(material)
     g = check_gap(gap)
-    dx = check_positive("dx", dx)
-    dy = check_positive("dy", dy)
-    mu = check_positive("mu", mu)
+    dx = limits.step("dx", dx)
+    dy = limits.step("dy", dy)
+    mu = limits.friction(mu)
     if (normal_force is None) == (penetration is None):
         raise WrdynError("give exactly one of normal_force and penetration, got "
                          f"normal_force={normal_force!r}, penetration={penetration!r}")
     if normal_force is not None:
-        normal_force = check_positive("normal_force", normal_force)
+        normal_force = limits.force("normal_force", normal_force)
     else:
-        penetration = check_positive("penetration", penetration)
+        penetration = limits.penetration("penetration", penetration)
     cr = check_creepage(creepage)
     if model == "kp":
-        if epsilon == "hertz":
+        if isinstance(epsilon, str) and epsilon == "hertz":
             eps = None
         else:
-            eps = check_positive("epsilon", epsilon)
-            if eps > 1.0:
-                raise WrdynError(f"epsilon must be in (0, 1], got {epsilon!r}")
+            eps = check_range("epsilon", epsilon, 0.0, 1.0, lo_open=True)
         return kp(g, dx, dy, material, normal_force, penetration, cr, mu, eps)
     if model in ("fastsim", "hertz-fastsim"):
         A, B = gap_curvatures(g, dx, dy)

@@ -5,7 +5,8 @@ from functools import lru_cache
 
 import numpy as np
 
-from ..errors import WrdynError, check_positive
+from .. import limits
+from ..errors import WrdynError, check_choice
 from ..kernels.status import STATUS_TEXT
 from ..material import Material
 from ..profiles.standard import models_dir
@@ -52,15 +53,11 @@ def _cached_workspace(nx_max, ny_max):
 
 
 def check_model(model):
-    if model not in MODELS:
-        raise WrdynError(f"model must be one of {', '.join(MODELS)}, got {model!r}")
-    return MODELS[model]
+    return MODELS[check_choice("model", model, MODELS)]
 
 
 def check_gap_kind(gap):
-    if gap not in GAPS:
-        raise WrdynError(f"gap must be one of {', '.join(GAPS)}, got {gap!r}")
-    return GAPS[gap]
+    return GAPS[check_choice("gap", gap, GAPS)]
 
 
 def grid_spacing(dx, dy):
@@ -69,14 +66,13 @@ def grid_spacing(dx, dy):
         if dy is not None:
             raise WrdynError(f"give dx with dy, got dx=None, dy={dy!r}")
         return np.zeros(2)
-    dx = check_positive("dx", dx)
-    dy = dx if dy is None else check_positive("dy", dy)
+    dx = limits.step("dx", dx)
+    dy = dx if dy is None else limits.step("dy", dy)
     return np.array([dx, dy])
 
 
 def mat_array(material):
-    if not isinstance(material, Material):
-        raise WrdynError(f"material must be a wrdyn.Material, got {material!r}")
+    limits.material(material)
     return np.array([material.E_star, material.G, material.nu])
 
 
@@ -106,14 +102,14 @@ def solve_contact(point, normal_force=None, penetration=None, creepage=None, mu=
         raise WrdynError(f"point must be a wrdyn.ContactPoint, got {type(point).__name__}")
     m = check_model(model)
     kind = check_gap_kind(gap)
-    mu = check_positive("mu", mu)
+    mu = limits.friction(mu)
     mat = mat_array(material)
     if (normal_force is None) == (penetration is None):
         raise WrdynError("give exactly one of normal_force and penetration, got "
                          f"normal_force={normal_force!r}, penetration={penetration!r}")
     force_mode = normal_force is not None
-    load = check_positive("normal_force", normal_force) if force_mode else \
-        check_positive("penetration", penetration)
+    load = limits.force("normal_force", normal_force) if force_mode else \
+        limits.penetration("penetration", penetration)
     if creepage is None:
         if point.creepage is None:
             point._geometry.creepages(vx=1.0)

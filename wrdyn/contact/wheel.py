@@ -5,7 +5,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..errors import WrdynError, check_finite, check_positive
+from .. import limits
+from ..errors import WrdynError, check_choice
 from ..geometry import kernels as gkern
 from . import point_kernels as pk
 from . import wheel_kernels as wk
@@ -31,7 +32,7 @@ class WheelContact:
 def normal_forces(points, vertical_load, material=STEEL):
     """Normal force [N] of each contact point of one wheel under the vertical wheel load [N]
     (one rigid approach of the wheel, Hertz stiffness per point; sum Fn n_z = load)."""
-    q = check_positive("vertical_load", vertical_load)
+    q = limits.force("vertical_load", vertical_load)
     if not points:
         return np.zeros(0)
     pts = np.array([p._record for p in points])
@@ -46,10 +47,12 @@ def solve_wheel(cg, side, vertical_load, creepage=None, mu=0.3, material=STEEL, 
     under the vertical wheel load [N]; other arguments as :func:`solve_contact` (creepage None:
     each point's kinematic creepages). The vertical force on the wheelset, creep forces
     included, carries the load (as :func:`wheel_kernels.solve_side`). Returns a WheelContact."""
-    if side not in ("left", "right"):
-        raise WrdynError(f"side must be 'left' or 'right', got {side!r}")
+    from ..geometry.wheelset import ContactGeometry
+    if not isinstance(cg, ContactGeometry):
+        raise WrdynError(f"cg must be a wrdyn.ContactGeometry, got {type(cg).__name__}")
+    check_choice("side", side, ("left", "right"))
     pts = cg.left if side == "left" else cg.right
-    q = check_positive("vertical_load", vertical_load)
+    q = limits.force("vertical_load", vertical_load)
     qn = q
     for _ in range(wk.LOAD_ITER):
         fn = normal_forces(pts, qn, material)
@@ -73,6 +76,22 @@ def solve_wheel(cg, side, vertical_load, creepage=None, mu=0.3, material=STEEL, 
     return WheelContact(side, list(pts), results, force, moment, float(vertical_load))
 
 
+def _real_array(name, value, bound, unit):
+    """A 1-D float array of finite values within +-bound, or WrdynError naming it."""
+    try:
+        a = np.atleast_1d(np.asarray(value, dtype=float))
+    except (TypeError, ValueError):
+        raise WrdynError(f"{name} must be a number or a sequence of numbers [{unit}], got "
+                         f"{value!r}") from None
+    if a.ndim != 1 or a.size == 0:
+        raise WrdynError(f"{name} must be a number or a 1-D sequence [{unit}], got shape {a.shape}")
+    bad = ~(np.isfinite(a) & (np.abs(a) <= bound))
+    if bad.any():
+        raise WrdynError(f"{name} must be finite and within +-{bound:g} {unit}, got "
+                         f"{a[bad][0]!r}")
+    return a
+
+
 def solve_contacts(wheelset, dy, yaw=0.0, vertical_load=83.3e3, models=("auto",), vx=83.3,
                    vy=0.0, yaw_rate=0.0, omega=None, mu=0.3, material=STEEL, gap="asymmetric",
                    dx=None, dy_grid=None):
@@ -85,30 +104,41 @@ def solve_contacts(wheelset, dy, yaw=0.0, vertical_load=83.3e3, models=("auto",)
     ``force`` [n, m, 2, 3] and ``moment`` [n, m, 2, 3] on the wheelset (track axes, about its
     centre); ``Fn, Fx, Fy, Mz, area, pmax, penetration, nonellipticity, model``
     [n, m, 2, MAX_POINTS] per contact point (contact frame; model 1 hertz-fastsim, 2 kp,
-    3 exact, 0 no point); ``n_points`` [n, m, 2]; ``status`` [n, m, 2] (0 ok); ``roll`` [n].
+    3 exact, 0 no point); ``n_points`` [n, m, 2]; ``status`` [n, m, 2] (0 ok, 1 not
+    converged, 2 no contact (also a position beyond the rails: zero forces), 4 patch at grid
+    edge, 5 derailed: touching beyond the flange tip; ``STATUS_TEXT``); ``roll`` [n].
     """
-    dys, yaws = np.broadcast_arrays(np.atleast_1d(np.asarray(dy, dtype=float)),
-                                    np.atleast_1d(np.asarray(yaw, dtype=float)))
+    from ..geometry.wheelset import Wheelset
+    if not isinstance(wheelset, Wheelset):
+        raise WrdynError(f"wheelset must be a wrdyn.Wheelset, got {type(wheelset).__name__}")
+    dys = _real_array("dy", dy, limits.DY_MAX, "m")
+    yaws = _real_array("yaw", yaw, limits.YAW_MAX, "rad")
+    try:
+        dys, yaws = np.broadcast_arrays(dys, yaws)
+    except ValueError:
+        raise WrdynError(f"dy and yaw must broadcast to one length, got shapes {dys.shape} "
+                         f"and {yaws.shape}") from None
     dys, yaws = np.ascontiguousarray(dys), np.ascontiguousarray(yaws)
-    for name, arr in (("dy", dys), ("yaw", yaws)):
-        if not np.isfinite(arr).all():
-            raise WrdynError(f"{name} must be finite, got {arr[~np.isfinite(arr)][0]!r}")
-    if np.abs(yaws).max() > 0.2:
-        raise WrdynError(f"yaw must be within +-0.2 rad, got {yaws[np.abs(yaws).argmax()]!r}")
     n = dys.shape[0]
     try:
         loads = np.broadcast_to(np.asarray(vertical_load, dtype=float), (n, 2)).copy()
-    except ValueError:
-        raise WrdynError(f"vertical_load must be a scalar or [n, 2], got shape "
-                         f"{np.shape(vertical_load)}") from None
-    if not (np.isfinite(loads).all() and (loads > 0).all()):
-        raise WrdynError(f"vertical_load must be > 0 and finite, got {vertical_load!r}")
+    except (TypeError, ValueError):
+        raise WrdynError(f"vertical_load must be a scalar or [n, 2] of numbers [N], got "
+                         f"{vertical_load!r}") from None
+    if not (np.isfinite(loads).all() and (loads >= limits.FORCE_MIN).all()
+            and (loads <= limits.FORCE_MAX).all()):
+        raise WrdynError(f"vertical_load must be in [{limits.FORCE_MIN:g}, {limits.FORCE_MAX:g}] "
+                         f"N, got {vertical_load!r}")
+    if isinstance(models, str) or not hasattr(models, "__iter__"):
+        raise WrdynError(f"models must be a sequence of model names, got {models!r}")
     codes = np.array([check_model(m) for m in models], dtype=np.int64)
+    if codes.size == 0:
+        raise WrdynError("models must name at least one model, got an empty sequence")
     kind = check_gap_kind(gap)
-    mu = check_positive("mu", mu)
-    vx = check_positive("vx", vx)
-    omega = vx / wheelset.nominal_radius if omega is None else check_finite("omega", omega)
-    vel = np.tile([vx, check_finite("vy", vy), 0.0, 0.0, check_finite("yaw_rate", yaw_rate),
+    mu = limits.friction(mu)
+    vx = limits.speed("vx", vx)
+    omega = vx / wheelset.nominal_radius if omega is None else limits.rate("omega", omega)
+    vel = np.tile([vx, limits.velocity("vy", vy), 0.0, 0.0, limits.rate("yaw_rate", yaw_rate),
                    omega], (n, 1))
     dxy = grid_spacing(dx, dy_grid)
     ws, g, v, grids, grids2 = _cached_workspace(GRID_MAX, GRID_MAX)
@@ -124,12 +154,9 @@ def solve_contacts(wheelset, dy, yaw=0.0, vertical_load=83.3e3, models=("auto",)
     wb = wheelset
     prof = (wb._wbp, wb._wc, wb._rbp, wb._rc, float(wb.nominal_radius), float(wb._eta0))
     wk.batch(dys, yaws, vel, loads, codes, kind, mu, mat_array(material), thr, dxy,
-             np.array(AUTO_RESOLUTION, dtype=np.int64), prof, float(wb.max_gap), g, v, work,
+             np.array(AUTO_RESOLUTION, dtype=np.int64), prof, float(wb.max_gap),
+             float(wb.flange_tip_y), g, v, work,
              pts, creep, fn, ws, grids, grids2, geo, pout, wout)
-    bad = np.nonzero(geo[:, wk.GEO_STATUS] != 0)[0]
-    if bad.size:
-        i = bad[0]
-        raise WrdynError(f"no contact geometry at dy = {dys[i]!r} m, yaw = {yaws[i]!r} rad")
     out = {"roll": geo[:, wk.GEO_ROLL].copy(), "force": wout[..., 0:3].copy(),
            "moment": wout[..., 3:6].copy(), "n_points": wout[..., wk.WH_NPTS].astype(int),
            "status": wout[..., wk.WH_STATUS].astype(int)}

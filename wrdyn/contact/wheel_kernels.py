@@ -11,9 +11,9 @@
 import math
 
 from ..kernels import kernel
-from ..kernels.status import BAD_INPUT, NO_CONTACT, OK
+from ..kernels.status import BAD_INPUT, DERAILED, NO_CONTACT, OK
 from ..geometry.creepage_kernels import kinematic_creepage
-from ..geometry.kernels import PT_A, PT_B, PT_GAP, PT_NY, PT_NZ, PT_X, PT_Y, PT_Z, \
+from ..geometry.kernels import PT_A, PT_B, PT_GAP, PT_NY, PT_NZ, PT_S, PT_X, PT_Y, PT_Z, \
     contact_points, solve_roll
 from .hertz_kernels import HZ_PEN, hertz
 from .point_kernels import PO_FN, PO_FX, PO_FY, PO_MZ, PO_SIZE, PO_STATUS, solve_point
@@ -158,12 +158,15 @@ def solve_side(pts, n, sgn, pose, prof, kind, model, force_mode, Q, creep, mu, m
 
 
 @kernel
-def batch(dys, yaws, vel, loads, models, kind, mu, mat, thr, dxy, resn, prof, max_gap, tab_g,
-          tab_v, work, pts, creep, fn, ws, grids, grids2, geo, pout, wout):
+def batch(dys, yaws, vel, loads, models, kind, mu, mat, thr, dxy, resn, prof, max_gap, y_tip,
+          tab_g, tab_v, work, pts, creep, fn, ws, grids, grids2, geo, pout, wout):
     """work: geometry workspace [9, 512]. Positions x models in one call. dys, yaws [n]; vel[n, 6] = (vx, vy, vz, roll_rate,
     yaw_rate, omega) for the kinematic creepages; loads[n, 2] vertical wheel loads (left,
     right) [N]; models[m] (0 auto, 1-3). Outputs geo[n, GEO_SIZE], pout[n, m, 2, MAX_POINTS,
-    PO_SIZE], wout[n, m, 2, WH_SIZE] (side 0 left, 1 right). Returns the worst status."""
+    PO_SIZE], wout[n, m, 2, WH_SIZE] (side 0 left, 1 right). A position whose geometry has no
+    contact (the wheelset beyond its rails) gives both wheels that status and zero forces; a
+    wheel touching beyond its flange tip y_tip [m, wheel profile] is DERAILED. Returns the
+    worst status."""
     wbp, wc, rbp, rc, r0, eta0 = prof
     npos = dys.shape[0]
     worst = OK
@@ -175,7 +178,12 @@ def batch(dys, yaws, vel, loads, models, kind, mu, mat, thr, dxy, resn, prof, ma
         st = solve_roll(dy, yaw, wbp, wc, rbp, rc, r0, eta0, work, res2)
         geo[p, GEO_STATUS] = st
         if st != OK:
-            worst = max(worst, BAD_INPUT)
+            for m in range(models.shape[0]):
+                for side in range(2):
+                    for k in range(WH_SIZE):
+                        wout[p, m, side, k] = 0.0
+                    wout[p, m, side, WH_STATUS] = st
+            worst = max(worst, st)
             continue
         roll = res2[0]
         zc = res2[1]
@@ -197,5 +205,9 @@ def batch(dys, yaws, vel, loads, models, kind, mu, mat, thr, dxy, resn, prof, ma
                 s = solve_side(pts, n, sgn, pose, prof, kind, models[m], True, loads[p, side], creep,
                                mu, mat, thr, dxy, resn, tab_g, tab_v, ws, grids, grids2, fn,
                                pout[p, m, side], wout[p, m, side])
+                for i in range(n):
+                    if pts[i, PT_S] < y_tip and s != BAD_INPUT:
+                        s = DERAILED
+                        wout[p, m, side, WH_STATUS] = DERAILED
                 worst = max(worst, s)
     return worst

@@ -8,7 +8,7 @@ from functools import lru_cache
 
 import numpy as np
 
-from ..errors import WrdynError
+from ..errors import WrdynError, check_int, check_range
 from ..kernels.status import STATUS_TEXT
 from . import variables as V
 
@@ -50,16 +50,24 @@ def default_vectors():
 def evaluate(inputs=None, parameters=None, **build_options):
     """Run the FMU's kernel in-process: inputs and parameters by FMU name (defaults as in the
     model description); returns every output by name (SI; Integer outputs as int) and
-    ``status_text``. Bad input gives status 3 (the FMU answers fmi2Error there)."""
+    ``status_text``. A value that is not a finite number within its range
+    (:data:`variables.LIMITS`) raises WrdynError naming it: where the FMU answers fmi2Error.
+    The kernel's own status 3 remains for combinations (loads of 0 in normal_mode 0)."""
     inp, par = default_vectors()
     names_in = [v[0] for v in V.INPUTS]
     names_par = [v[0] for v in V.REAL_PARAMETERS] + [v[0] for v in V.INTEGER_PARAMETERS]
     for src, names, vec, what in ((inputs, names_in, inp, "input"),
                                   (parameters, names_par, par, "parameter")):
+        if src is not None and not isinstance(src, dict):
+            raise WrdynError(f"{what}s must be a dict of name: value, got {type(src).__name__}")
         for k, val in (src or {}).items():
-            if k not in names:
+            if not isinstance(k, str) or k not in names:
                 raise WrdynError(f"unknown {what} {k!r}; known: {', '.join(names)}")
-            vec[names.index(k)] = float(val)
+            lo, hi = V.LIMITS[k]
+            if isinstance(lo, int):
+                vec[names.index(k)] = check_int(f"{what} {k}", val, lo, hi)
+            else:
+                vec[names.index(k)] = check_range(f"{what} {k}", val, lo, hi)
     block, specs, template, step = model(**build_options)
     mem = block.copy()
     out = np.zeros(V.N_OUT)

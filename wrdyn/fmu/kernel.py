@@ -13,7 +13,7 @@ from ..geometry.creepage_kernels import kinematic_creepage
 from ..geometry.kernels import PT_GAP, PT_Y, contact_points, solve_roll
 from ..contact.point_kernels import PO_MODEL
 from ..contact.wheel_kernels import WH_FN, WH_SIZE, solve_side
-from .variables import INPUTS, OUTPUTS, REAL_PARAMETERS
+from .variables import INPUTS, OUTPUTS, REAL_PARAMETERS, limit_vectors
 
 N_IN = len(INPUTS)
 N_RP = len(REAL_PARAMETERS)
@@ -22,13 +22,17 @@ C_R0, C_ETA0, C_MAXGAP, C_ZC0, C_BETA, C_SY, C_SZ = range(7)
 PER_WHEEL = N_RO // 2
 
 
+IN_LO, IN_HI, PAR_LO, PAR_HI = (tuple(v) for v in limit_vectors())
+
+
 @kernel
 def _bad(inp, par):
+    """True when an input or parameter is not finite or outside its range (variables.LIMITS)."""
     for k in range(inp.shape[0]):
-        if not math.isfinite(inp[k]):
+        if not (math.isfinite(inp[k]) and IN_LO[k] <= inp[k] <= IN_HI[k]):
             return True
     for k in range(par.shape[0]):
-        if not math.isfinite(par[k]):
+        if not (math.isfinite(par[k]) and PAR_LO[k] <= par[k] <= PAR_HI[k]):
             return True
     return False
 

@@ -49,6 +49,17 @@ INTEGER_OUTPUTS = [("left.model", "model of the left main point: 1 hertz-fastsim
                    ("right.model", "model of the right main point"),
                    ("status", "0 ok, 1 not converged, 2 no contact, 3 bad input, 4 patch at grid edge")]
 
+# The range each input and parameter is valid in (inclusive; the kernel answers BAD_INPUT
+# outside it, the wrapper logs which one): wide, physical, and safe from overflow.
+LIMITS = {
+    "ws.y": (-0.1, 0.1), "ws.yaw": (-0.2, 0.2), "ws.z": (-0.05, 0.05), "ws.roll": (-0.2, 0.2),
+    "ws.vx": (1e-3, 1e3), "ws.vy": (-1e3, 1e3), "ws.vyaw": (-1e4, 1e4), "ws.vz": (-1e3, 1e3),
+    "ws.vroll": (-1e4, 1e4), "ws.omega": (-1e4, 1e4), "load.left": (0.0, 1e8),
+    "load.right": (0.0, 1e8),
+    "mu": (1e-6, 10.0), "E": (1e6, 1e13), "nu": (0.0, 0.4999), "dx": (0.0, 0.05),
+    "model": (0, 3), "gap": (0, 2), "normal_mode": (0, 1),
+}
+
 N_IN = len(INPUTS)
 N_PAR = len(REAL_PARAMETERS) + len(INTEGER_PARAMETERS)
 N_OUT = len(OUTPUTS) + len(INTEGER_OUTPUTS)     # integer outputs stored as doubles at the end
@@ -60,3 +71,11 @@ def value_references():
     reals = [n for n, *_ in INPUTS] + [n for n, *_ in REAL_PARAMETERS] + [n for n, *_ in OUTPUTS]
     ints = [n for n, *_ in INTEGER_PARAMETERS] + [n for n, _ in INTEGER_OUTPUTS]
     return {n: k for k, n in enumerate(reals)}, {n: k for k, n in enumerate(ints)}
+
+
+def limit_vectors():
+    """(lo[N_IN], hi[N_IN], lo[N_PAR], hi[N_PAR]) of :data:`LIMITS` in array order."""
+    ins = [n for n, *_ in INPUTS]
+    pars = [n for n, *_ in REAL_PARAMETERS] + [n for n, *_ in INTEGER_PARAMETERS]
+    return ([float(LIMITS[n][0]) for n in ins], [float(LIMITS[n][1]) for n in ins],
+            [float(LIMITS[n][0]) for n in pars], [float(LIMITS[n][1]) for n in pars])

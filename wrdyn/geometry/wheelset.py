@@ -16,12 +16,14 @@ from dataclasses import dataclass, field
 import numpy as np
 from scipy.interpolate import CubicHermiteSpline
 
-from ..errors import WrdynError, check_finite, check_positive
+from .. import limits
+from ..errors import WrdynError, check_choice, check_finite, check_range
 from ..profiles import load_rail, load_wheel
 from ..profiles.profile import ppoly_arrays
 from ..profiles.readers import TAPE_FROM_BACK
 from . import gap_kernels as gk
 from . import kernels as k
+from ..kernels.status import DERAILED
 from .creepage_kernels import kinematic_creepage
 
 GAP_KINDS = {"elliptic": gk.GAP_ELLIPTIC, "nonelliptic": gk.GAP_NONELLIPTIC,
@@ -110,13 +112,10 @@ class ContactPoint:
         nx, ny cells of dx, dy [m] (dy defaults to dx), centred on the point.
         Returns (x [nx], y [ny], h [nx, ny]) in metres; h[i, j] at (x[i], y[j]).
         """
-        if kind not in GAP_KINDS:
-            raise WrdynError(f"gap must be one of {', '.join(GAP_KINDS)}, got {kind!r}")
-        nx, ny = int(nx), int(ny)
-        if nx < 1 or ny < 1:
-            raise WrdynError(f"nx and ny must be >= 1, got nx={nx}, ny={ny}")
-        dx = check_positive("dx", dx)
-        dyg = dx if dy is None else check_positive("dy", dy)
+        check_choice("kind", kind, GAP_KINDS)
+        nx, ny = limits.cells("nx", nx), limits.cells("ny", ny)
+        dx = limits.step("dx", dx)
+        dyg = dx if dy is None else limits.step("dy", dy)
         out = np.empty((nx, ny))
         self._geometry._gap_into(GAP_KINDS[kind], self, nx, ny, dx, dyg, out)
         x = (np.arange(nx) - (nx - 1) / 2) * dx
@@ -174,10 +173,10 @@ class ContactGeometry:
         (seed eq. 19 is its small-angle form). Sets ``p.creepage`` on every point and returns
         ``{"left": [...], "right": [...]}``.
         """
-        vx = check_positive("vx", vx)
-        omega = vx / self.wheelset.nominal_radius if omega is None else check_finite("omega", omega)
-        vy, vz = check_finite("vy", vy), check_finite("vz", vz)
-        yaw_rate, roll_rate = check_finite("yaw_rate", yaw_rate), check_finite("roll_rate", roll_rate)
+        vx = limits.speed("vx", vx)
+        omega = vx / self.wheelset.nominal_radius if omega is None else limits.rate("omega", omega)
+        vy, vz = limits.velocity("vy", vy), limits.velocity("vz", vz)
+        yaw_rate, roll_rate = limits.rate("yaw_rate", yaw_rate), limits.rate("roll_rate", roll_rate)
         out = {}
         c3 = np.empty(3)
         for side, pts in (("left", self.left), ("right", self.right)):
@@ -208,23 +207,27 @@ class Wheelset:
                  nominal_radius=0.46, rail_inclination=1 / 40, gauge_height=0.014, max_gap=1e-4):
         self.wheel = load_wheel(wheel)
         self.rail = load_rail(rail)
-        self.gauge = check_positive("gauge", gauge)
-        self.back_to_back = check_positive("back_to_back", back_to_back)
+        self.gauge = check_range("gauge", gauge, limits.GAUGE_MIN, limits.GAUGE_MAX, "m")
+        self.back_to_back = check_range("back_to_back", back_to_back, limits.GAUGE_MIN,
+                                        limits.GAUGE_MAX, "m")
         if self.back_to_back >= self.gauge:
             raise WrdynError(f"back_to_back must be smaller than gauge, got {back_to_back!r} >= {gauge!r}")
-        self.nominal_radius = check_positive("nominal_radius", nominal_radius)
-        self.rail_inclination = check_finite("rail_inclination", rail_inclination)
-        if abs(self.rail_inclination) > 0.2:
-            raise WrdynError(f"rail_inclination is tan(cant), |value| <= 0.2, got {rail_inclination!r}")
-        self.gauge_height = check_finite("gauge_height", gauge_height)
-        if self.gauge_height < 0:
-            raise WrdynError(f"gauge_height must be >= 0, got {gauge_height!r}")
-        self.max_gap = check_positive("max_gap", max_gap)
+        self.nominal_radius = check_range("nominal_radius", nominal_radius, limits.RADIUS_MIN,
+                                          limits.RADIUS_MAX, "m")
+        self.rail_inclination = check_range("rail_inclination (tan of the cant)",
+                                            rail_inclination, -limits.INCLINATION_MAX,
+                                            limits.INCLINATION_MAX)
+        self.gauge_height = check_range("gauge_height", gauge_height, 0.0,
+                                        limits.GAUGE_HEIGHT_MAX, "m")
+        self.max_gap = check_range("max_gap", max_gap, 0.0, 0.01, "m", lo_open=True)
         self._eta0 = self.back_to_back / 2.0 + TAPE_FROM_BACK
         self._wbp, self._wc = self.wheel.bp, self.wheel.coef
         self._rbp, self._rc, self._rail_pose = place_rail(self.rail, self.gauge,
                                                          self.rail_inclination, self.gauge_height)
         self._work = np.zeros((8, 512))
+        ys = np.linspace(self.wheel.y_min, self.wheel.y_max, 2001)
+        #: lateral position of the flange tip on the wheel profile (its lowest point) [m]
+        self.flange_tip_y = float(ys[np.argmin(self.wheel.z_at(ys))])
 
     def __repr__(self):
         return (f"Wheelset(wheel={self.wheel.name!r}, rail={self.rail.name!r}, gauge={self.gauge}, "
@@ -237,22 +240,20 @@ class Wheelset:
         return self._wbp, self._wc, self._rbp, self._rc, self.nominal_radius, self._eta0
 
     def contact_geometry(self, dy=0.0, yaw=0.0):
-        """Contact points of both wheels at lateral shift dy [m] and yaw [rad].
+        """Contact points of both wheels at lateral shift dy [m] (|dy| <= 0.1) and yaw [rad].
 
         The roll angle and height are iterated until both wheels touch (seed section 2.1).
+        ``status``: 0 ok; 5 derailed (a wheel touches its rail beyond its flange tip: the
+        flange has climbed onto the rail head); 2 no contact (the wheelset is beyond its
+        rails: no points, roll and height 0); 1 not converged (no roll angle found: no points).
         """
-        dy = check_finite("dy", dy)
-        yaw = check_finite("yaw", yaw)
-        if abs(yaw) > 0.2:
-            raise WrdynError(f"yaw must be within +-0.2 rad, got {yaw!r}")
+        dy = check_range("dy", dy, -limits.DY_MAX, limits.DY_MAX, "m")
+        yaw = check_range("yaw", yaw, -limits.YAW_MAX, limits.YAW_MAX, "rad")
         wbp, wc, rbp, rc, r0, eta0 = self.kernel_args
         res = np.zeros(2)
         st = k.solve_roll(dy, yaw, wbp, wc, rbp, rc, r0, eta0, self._work, res)
-        if st == k.NO_CONTACT:
-            raise WrdynError(f"dy = {dy!r} m puts a wheel beyond its rail head: no contact possible")
         if st != k.OK:
-            raise WrdynError(f"no roll angle found for dy = {dy!r} m, yaw = {yaw!r} rad "
-                             "(the wheels cannot both touch)")
+            return ContactGeometry(dy, yaw, 0.0, 0.0, [], [], int(st), self)
         roll, zc = float(res[0]), float(res[1])
         cg = ContactGeometry(dy, yaw, roll, zc, [], [], st, self)
         for side, sgn in (("left", -1.0), ("right", 1.0)):
@@ -262,6 +263,8 @@ class Wheelset:
             lst = cg.left if side == "left" else cg.right
             for row in pts[:n]:
                 lst.append(self._point(side, sgn, row.copy(), cg))
+                if row[k.PT_S] < self.flange_tip_y:
+                    cg.status = DERAILED
         return cg
 
     def _point(self, side, sgn, row, cg):
@@ -307,7 +310,7 @@ class Wheelset:
         path is regressed on y through the origin, delta_r ~ 2 tan(gamma_e) y, so
         tan(gamma_e) = sum(delta_r y) / (2 sum(y^2)).
         """
-        a = check_positive("amplitude", amplitude)
+        a = check_range("amplitude", amplitude, 0.0, 0.02, "m", lo_open=True)
         ys = np.linspace(-a, a, int(n_table))
         tab = self.geometry_table(ys)
         phi = (np.arange(int(n_phase)) + 0.5) * 2 * np.pi / n_phase

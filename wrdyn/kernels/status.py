@@ -5,6 +5,8 @@ NOT_CONVERGED = 1
 NO_CONTACT = 2       # nothing touches: zero forces, a valid result
 BAD_INPUT = 3
 EDGE = 4             # the patch reaches the grid's edge (result valid for the grid given)
+DERAILED = 5         # a wheel touches its rail beyond its flange tip (flange climbed): the
+                     # forces are those of that contact, the position is a derailment
 
 STATUS_TEXT = {OK: "ok", NOT_CONVERGED: "not converged", NO_CONTACT: "no contact",
-               BAD_INPUT: "bad input", EDGE: "patch at grid edge"}
+               BAD_INPUT: "bad input", EDGE: "patch at grid edge", DERAILED: "derailed"}

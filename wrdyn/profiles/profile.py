@@ -119,6 +119,9 @@ def smoothing_spline(y, z, cutoff_wavelength=1.0e-3):
     return ppoly_arrays(PPoly.from_spline(spl))
 
 
+MIN_POINTS = 5      # the smoothing spline needs five
+
+
 def trim_and_check(y, z, source, lines=None):
     """Cut steep/turning-back ends (faces, flanks), then demand strictly increasing y.
 
@@ -126,13 +129,14 @@ def trim_and_check(y, z, source, lines=None):
     """
     y = np.asarray(y, dtype=np.float64)
     z = np.asarray(z, dtype=np.float64)
-    if y.size < 4:
-        raise WrdynError(f"{source}: a profile needs at least 4 points, found {y.size}")
+    if y.size < MIN_POINTS:
+        raise WrdynError(f"{source}: a profile needs at least {MIN_POINTS} points, found {y.size}")
     bad = ~(np.isfinite(y) & np.isfinite(z))
     if bad.any():
         k = int(np.argmax(bad))
         where = f" line {lines[k]}" if lines is not None else f" point {k}"
-        raise WrdynError(f"{source}:{where}: value is not finite (y={y[k]!r}, z={z[k]!r})")
+        raise WrdynError(f"{source}:{where}: value is not finite (y={float(y[k])!r}, "
+                         f"z={float(z[k])!r})")
     if y[-1] < y[0]:
         y, z = y[::-1], z[::-1]
         lines = None if lines is None else lines[::-1]
@@ -161,8 +165,9 @@ def trim_and_check(y, z, source, lines=None):
     if uy.size < y.size:   # equal y: average
         z = np.bincount(inv, weights=z) / np.bincount(inv)
         y = uy
-    if y.size < 4:
-        raise WrdynError(f"{source}: fewer than 4 usable points after cutting vertical faces")
+    if y.size < MIN_POINTS:
+        raise WrdynError(f"{source}: fewer than {MIN_POINTS} usable points after cutting "
+                         "vertical faces")
     return y, z
 
 

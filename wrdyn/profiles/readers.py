@@ -30,12 +30,24 @@ from .profile import Profile, move_to_origin, profile_spline, trim_and_check
 _NUM = r"[-+]?(?:\d+\.?\d*(?:[eEdD][-+]?\d+)?|\.\d+(?:[eEdD][-+]?\d+)?|nan|inf(?:inity)?)"
 _ROW = re.compile(rf"^\s*\"?\s*({_NUM})[\s,;]+({_NUM})(?:[\s,;]+.*)?$", re.IGNORECASE)
 TAPE_FROM_BACK = 0.070   # m, tape circle from the wheel's back face (EN 13715)
+MAX_FILE_BYTES = 16 * 2 ** 20   # a profile file larger than this is refused unread
+MAX_POINTS = 200_000            # points a profile may hold (2e5 load in about 2 s)
 
 
 def _float(tok):
     """A number token; Fortran 'd' exponents accepted."""
     low = tok.lower()
     return float(low if "n" in low else low.replace("d", "e"))
+
+
+def _finite_rows(pts, nums, source):
+    """pts itself, or WrdynError naming the file line of the first non-finite value."""
+    bad = ~np.isfinite(pts).all(axis=1)
+    if bad.any():
+        k = int(np.argmax(bad))
+        raise WrdynError(f"{source}: line {nums[k]}: value is not finite "
+                         f"({pts[k, 0]!r}, {pts[k, 1]!r})")
+    return pts
 
 
 def _rows(lines, start=0, stop=None):
@@ -69,14 +81,19 @@ def _read_simpack(path, lines):
         raise WrdynError(f"{path}: SIMPACK profile without a 'point.begin' block")
     data_lines = [ln.split("!", 1)[0] for ln in lines]
     pts, nums = _rows(data_lines, start, stop)
+    _finite_rows(pts, nums, path)
 
     def num(key, default):
         if key not in hdr:
             return default
         try:
-            return float(hdr[key][0])
+            v = float(hdr[key][0])
         except ValueError:
             raise WrdynError(f"{path}: line {hdr[key][1]}: {key} = {hdr[key][0]!r} is not a number") from None
+        if not np.isfinite(v) or (key in ("units.len.f", "units.ang.f") and v <= 0.0):
+            raise WrdynError(f"{path}: line {hdr[key][1]}: {key} = {hdr[key][0]!r} is not a "
+                             "usable value")
+        return v
 
     y, z = pts[:, 0] + num("shift.y", 0.0), pts[:, 1] + num("shift.z", 0.0)
     ang = num("rotate", 0.0) / num("units.ang.f", 1.0)
@@ -96,6 +113,7 @@ def _read_simpack(path, lines):
 
 def _read_miniprof(path, lines, kind):
     pts, nums = _rows(lines)
+    _finite_rows(pts, nums, path)
     y, v = pts[:, 0] * 1e-3, pts[:, 1] * 1e-3
     if kind == "rail":
         return -y, v, nums, None, None, "auto"
@@ -104,6 +122,7 @@ def _read_miniprof(path, lines, kind):
 
 def _read_columns(path, lines, units):
     pts, nums = _rows(lines)
+    _finite_rows(pts, nums, path)
     y, z = pts[:, 0], pts[:, 1]
     if units == "auto":
         units = "mm" if y.size and np.ptp(y) > 1.0 else "m"
@@ -165,9 +184,16 @@ def read_profile(path, kind, units="auto", smoothing=1.0e-3):
         raise WrdynError(f"profile file {source!r} does not exist")
     ext = path.suffix.lower()
     try:
-        lines = path.read_text(errors="replace").splitlines()
+        size = path.stat().st_size
+        if size > MAX_FILE_BYTES:
+            raise WrdynError(f"{source}: {size} bytes; profile files are read up to "
+                             f"{MAX_FILE_BYTES} bytes")
+        raw_bytes = path.read_bytes()
     except OSError as e:
         raise WrdynError(f"profile file {source!r} cannot be read: {e}") from None
+    if b"\0" in raw_bytes[:4096]:
+        raise WrdynError(f"{source}: binary data (NUL bytes), not a profile text file")
+    lines = raw_bytes.decode("utf-8", errors="replace").splitlines()
     if ext in (".prw", ".prr"):
         y, z, nums, file_kind, type_line, orient = _read_simpack(source, lines)
     elif ext in (".ban", ".whl"):
@@ -182,6 +208,8 @@ def read_profile(path, kind, units="auto", smoothing=1.0e-3):
         raise WrdynError(f"{source}: unknown profile format {ext!r} (known: .prw .prr .whl .ban .csv .txt)")
     if y.size == 0:
         raise WrdynError(f"{source}: no profile points found")
+    if y.size > MAX_POINTS:
+        raise WrdynError(f"{source}: {y.size} points; profiles are read up to {MAX_POINTS}")
     if file_kind is not None and file_kind != kind:
         raise WrdynError(f"{source}: line {type_line}: header says {file_kind} profile, asked for a {kind}")
     if orient == "auto" and np.isfinite(z).all():

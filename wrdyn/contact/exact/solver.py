@@ -37,6 +37,8 @@ def exact(gap, dx, dy, material, normal_force, penetration, creepage, mu,
     nx, ny = gap.shape
     ws = _workspace(nx, ny)
     p, qx, qy, sx, sy, stick = (np.zeros((nx, ny)) for _ in range(6))
+    if warm_start is not None and not isinstance(warm_start, ContactResult):
+        raise WrdynError(f"warm_start must be a ContactResult, got {type(warm_start).__name__}")
     warm = warm_start is not None and warm_start.tx is not None
     if warm:
         if np.shape(warm_start.tx) != (nx, ny):
