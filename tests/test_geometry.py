@@ -195,7 +195,8 @@ def test_bad_input_names_argument(seed_wheelset):
         p.gap_grid("round")
     with pytest.raises(wrdyn.WrdynError, match="back_to_back must be smaller than gauge"):
         wrdyn.Wheelset(gauge=1.0, back_to_back=1.36)
-    with pytest.raises(wrdyn.WrdynError, match="no contact possible|cannot both touch"):
-        seed_wheelset.contact_geometry(0.08)
-    with pytest.raises(wrdyn.WrdynError, match="vx must be > 0"):
+    # beyond the rail heads is a position, not bad input: no contact, no points
+    cg = seed_wheelset.contact_geometry(0.08)
+    assert cg.status == 2 and cg.left == [] and cg.right == []
+    with pytest.raises(wrdyn.WrdynError, match=r"vx must be in \(0, 1000\] m/s"):
         seed_wheelset.contact_geometry(0.0).creepages(vx=0.0)

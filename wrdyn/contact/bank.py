@@ -54,10 +54,10 @@ def _curvatures(a_over_b, material=MATERIAL, normal_force=NORMAL_FORCE, c=C):
     """Gap curvatures A, B [1/m] whose Hertz patch has a/b = a_over_b and sqrt(ab) = c."""
     from scipy.optimize import brentq
     ratio = brentq(lambda r: hertz(r, 1.0, normal_force, material).a
-                   / hertz(r, 1.0, normal_force, material).b - a_over_b, 1e-4, 1e4)
+                   / hertz(r, 1.0, normal_force, material).b - a_over_b, 1e-3, 1e3)
     k = brentq(lambda k: np.sqrt(hertz(ratio * k, k, normal_force, material).a
                                  * hertz(ratio * k, k, normal_force, material).b) - c,
-               1e-5, 1e5)
+               1e-3, 1e3)
     return ratio * k, k
 
 

@@ -112,7 +112,7 @@ class ContactPoint:
         nx, ny cells of dx, dy [m] (dy defaults to dx), centred on the point.
         Returns (x [nx], y [ny], h [nx, ny]) in metres; h[i, j] at (x[i], y[j]).
         """
-        check_choice("kind", kind, GAP_KINDS)
+        check_choice("gap", kind, GAP_KINDS)
         nx, ny = limits.cells("nx", nx), limits.cells("ny", ny)
         dx = limits.step("dx", dx)
         dyg = dx if dy is None else limits.step("dy", dy)
