@@ -132,8 +132,6 @@ def solve_contacts(wheelset, dy, yaw=0.0, vertical_load=83.3e3, models=("auto",)
     if isinstance(models, str) or not hasattr(models, "__iter__"):
         raise WrdynError(f"models must be a sequence of model names, got {models!r}")
     codes = np.array([check_model(m) for m in models], dtype=np.int64)
-    if codes.size == 0:
-        raise WrdynError("models must name at least one model, got an empty sequence")
     kind = check_gap_kind(gap)
     mu = limits.friction(mu)
     vx = limits.speed("vx", vx)
