@@ -72,7 +72,18 @@ def solve_wheel(cg, side, vertical_load, creepage=None, mu=0.3, material=STEEL, 
             moment += r.track_moment
         if not force[2] > 0 or abs(force[2] - q) <= wk.LOAD_TOL * q:
             break
-        qn *= q / force[2]
+        f = q / force[2]
+        if abs(f - 1.0) <= wk.LOAD_SCALE:      # as wheel_kernels._scale_points
+            for r in results:
+                if r.Fn > 0:
+                    r.Fn, r.Fx, r.Fy, r.Mz = r.Fn * f, r.Fx * f, r.Fy * f, r.Mz * f
+                    r.area, r.penetration = r.area * f ** (2 / 3), r.penetration * f ** (2 / 3)
+                    r.pmax *= f ** (1 / 3)
+                    r.track_force, r.track_moment = r.track_force * f, r.track_moment * f
+                    r.info["load_scaled"] = f
+            force, moment = force * f, moment * f
+            break
+        qn *= f
     return WheelContact(side, list(pts), results, force, moment, float(vertical_load))
 
 

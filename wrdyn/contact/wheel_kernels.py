@@ -16,7 +16,8 @@ from ..geometry.creepage_kernels import kinematic_creepage
 from ..geometry.kernels import PT_A, PT_B, PT_GAP, PT_NY, PT_NZ, PT_S, PT_X, PT_Y, PT_Z, \
     contact_points, solve_roll
 from .hertz_kernels import HZ_PEN, hertz
-from .point_kernels import PO_FN, PO_FX, PO_FY, PO_MZ, PO_SIZE, PO_STATUS, solve_point
+from .point_kernels import (PO_AREA, PO_FN, PO_FX, PO_FY, PO_MZ, PO_PEN, PO_PMAX, PO_SIZE,
+                            PO_STATUS, solve_point)
 
 WH_FX, WH_FY, WH_FZ, WH_MX, WH_MY, WH_MZ, WH_NPTS, WH_STATUS, WH_FN = range(9)
 WH_SIZE = 9
@@ -83,7 +84,10 @@ def track_load(pt, sgn, dy_s, zc, fn, fx, fy, mz, out6):
 
 
 LOAD_TOL = 1e-4      # |Fz - Q| / Q at which the vertical balance of a wheel is accepted
-LOAD_ITER = 6        # load updates at most (two suffice on the tread, three at the flange)
+LOAD_ITER = 6        # load updates at most (one solve suffices on the tread, two at the flange)
+LOAD_SCALE = 0.01    # a load correction up to this fraction scales the solved points instead
+                     # of solving again: the creep forces go with Fn^(2/3) .. Fn, so scaling by
+                     # f misses them by at most about |f - 1| / 3 of F (0.33 % at the limit)
 
 
 @kernel
@@ -118,6 +122,34 @@ def _solve_points(pts, n, sgn, pose, prof, kind, model, force_mode, creep, mu, m
 
 
 @kernel
+def _scale_points(pts, n, sgn, pose, f, ws, pout, wout):
+    """Scale every solved point's load by f (forces and spin moment by f; Hertz's laws for
+    area and penetration, f^(2/3), and pmax, f^(1/3)) and sum the wheel's totals again (its
+    vertical force becomes f times what it was). The pressure and traction grids stay those
+    of the solve."""
+    for k in range(WH_SIZE):
+        if k != WH_STATUS and k != WH_NPTS:
+            wout[k] = 0.0
+    six = ws[11][56:62]
+    f23 = f ** (2.0 / 3.0)
+    for i in range(n):
+        if pout[i, PO_FN] <= 0.0:
+            continue
+        pout[i, PO_FN] *= f
+        pout[i, PO_FX] *= f
+        pout[i, PO_FY] *= f
+        pout[i, PO_MZ] *= f
+        pout[i, PO_AREA] *= f23
+        pout[i, PO_PEN] *= f23
+        pout[i, PO_PMAX] *= f ** (1.0 / 3.0)
+        track_load(pts[i], sgn, pose[0], pose[3], pout[i, PO_FN], pout[i, PO_FX],
+                   pout[i, PO_FY], pout[i, PO_MZ], six)
+        for k in range(6):
+            wout[k] += six[k]
+        wout[WH_FN] += pout[i, PO_FN]
+
+
+@kernel
 def solve_side(pts, n, sgn, pose, prof, kind, model, force_mode, Q, creep, mu, mat, thr, dxy,
                resn, tab_g, tab_v, ws, grids, grids2, fn, pout, wout):
     """All points of one wheel: under its vertical load Q [N] (force_mode), else each point
@@ -128,7 +160,9 @@ def solve_side(pts, n, sgn, pose, prof, kind, model, force_mode, Q, creep, mu, m
     Under a load, the vertical force on the wheelset, normal AND tangential parts, carries Q:
     the normal load Qn shared by :func:`load_split` is updated as Qn <- Qn Q / Fz until
     |Fz - Q| <= LOAD_TOL Q (exact when the creep forces scale with the normal force; at flange
-    contact the lateral creep force's vertical part is a third of Q and more)."""
+    contact the lateral creep force's vertical part is a third of Q and more). A last update
+    within LOAD_SCALE scales the solved points (:func:`_scale_points`) instead of solving
+    again: one solve on the tread, two at the flange."""
     if n == 0:
         for k in range(WH_SIZE):
             wout[k] = 0.0
@@ -144,7 +178,11 @@ def solve_side(pts, n, sgn, pose, prof, kind, model, force_mode, Q, creep, mu, m
             fz = wout[WH_FZ]
             if st == BAD_INPUT or not (fz > 0.0) or abs(fz - Q) <= LOAD_TOL * Q:
                 break
-            qn *= Q / fz
+            f = Q / fz
+            if abs(f - 1.0) <= LOAD_SCALE:
+                _scale_points(pts, n, sgn, pose, f, ws, pout, wout)
+                break
+            qn *= f
     else:
         for i in range(n):
             fn[i] = 1.0 if pts[i, PT_GAP] < 0.0 else 0.0
