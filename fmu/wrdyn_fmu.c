@@ -74,6 +74,17 @@ static Instance *enter(fmi2Component c, int allowed, const char *fn) {
     return s;
 }
 
+/* the instance's time, set when it is finite (s from enter(): NULL gives fmi2Error) */
+static fmi2Status set_time(Instance *s, double t) {
+    if (!s) return fmi2Error;
+    if (!isfinite(t)) {
+        logmsg(s, fmi2Error, "logStatusError", "time %g is not finite", t);
+        return fmi2Error;
+    }
+    s->time = t;
+    return fmi2OK;
+}
+
 static fmi2Status compute(Instance *c) {
     long long st;
     if (!c->dirty) return c->status == 3 ? fmi2Error : fmi2OK;
@@ -186,15 +197,8 @@ void fmi2FreeInstance(fmi2Component c) {
 
 fmi2Status fmi2SetupExperiment(fmi2Component c, fmi2Boolean tol_def, fmi2Real tol, fmi2Real t0,
                                fmi2Boolean stop_def, fmi2Real stop) {
-    Instance *s = enter(c, S_INSTANTIATED, "fmi2SetupExperiment");
     (void)tol_def; (void)tol; (void)stop_def; (void)stop;
-    if (!s) return fmi2Error;
-    if (!isfinite(t0)) {
-        logmsg(s, fmi2Error, "logStatusError", "start time %g is not finite", t0);
-        return fmi2Error;
-    }
-    s->time = t0;
-    return fmi2OK;
+    return set_time(enter(c, S_INSTANTIATED, "fmi2SetupExperiment"), t0);
 }
 fmi2Status fmi2EnterInitializationMode(fmi2Component c) {
     Instance *s = enter(c, S_INSTANTIATED, "fmi2EnterInitializationMode");
@@ -423,14 +427,7 @@ fmi2Status fmi2CompletedIntegratorStep(fmi2Component c, fmi2Boolean no_set, fmi2
     return fmi2OK;
 }
 fmi2Status fmi2SetTime(fmi2Component c, fmi2Real t) {
-    Instance *s = enter(c, S_INIT | S_RUNNING, "fmi2SetTime");
-    if (!s) return fmi2Error;
-    if (!isfinite(t)) {
-        logmsg(s, fmi2Error, "logStatusError", "time %g is not finite", t);
-        return fmi2Error;
-    }
-    s->time = t;
-    return fmi2OK;
+    return set_time(enter(c, S_INIT | S_RUNNING, "fmi2SetTime"), t);
 }
 fmi2Status fmi2SetContinuousStates(fmi2Component c, const fmi2Real x[], size_t n) { (void)c; (void)x; return n ? fmi2Error : fmi2OK; }
 fmi2Status fmi2GetDerivatives(fmi2Component c, fmi2Real d[], size_t n) { (void)c; (void)d; return n ? fmi2Error : fmi2OK; }
