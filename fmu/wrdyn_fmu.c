@@ -44,7 +44,7 @@ typedef struct {          /* what an FMU state holds: the vectors (the block is 
 } State;
 
 static const char *STATUS_TEXT[] = {"ok", "not converged", "no contact", "bad input",
-                                    "patch at grid edge"};
+                                    "patch at grid edge", "derailed"};
 
 static void logmsg(Instance *c, fmi2Status st, const char *cat, const char *fmt, ...) {
     char buf[512];
@@ -115,7 +115,7 @@ static fmi2Status compute(Instance *c) {
     }
     if (st != 0 && c->logging)
         logmsg(c, fmi2OK, "logStatusWarning", "kernel status %lld (%s)", st,
-               st >= 0 && st <= 4 ? STATUS_TEXT[st] : "?");
+               st >= 0 && st <= 5 ? STATUS_TEXT[st] : "?");
     return fmi2OK;
 }
 

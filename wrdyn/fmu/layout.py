@@ -29,7 +29,7 @@ def data(wheelset):
     if st != 0:
         raise RuntimeError("the centred wheelset has no contact")
     beta, sy, sz = w._rail_pose
-    cst = np.array([w.nominal_radius, w._eta0, w.max_gap, res[1], beta, sy, sz])
+    cst = np.array([w.nominal_radius, w._eta0, w.max_gap, res[1], beta, sy, sz, w.flange_tip_y])
     g, v = table()
     return (np.ascontiguousarray(w._wbp), np.ascontiguousarray(w._wc),
             np.ascontiguousarray(w._rbp), np.ascontiguousarray(w._rc), g.copy(), v.copy(), cst)

@@ -47,7 +47,8 @@ OUTPUTS = [(f"{side}.{name}", unit, f"{side} wheel: {WHEEL_TEXT[name]}")
            for side in ("left", "right") for name, unit in WHEEL_REAL]
 INTEGER_OUTPUTS = [("left.model", "model of the left main point: 1 hertz-fastsim, 2 kp, 3 exact"),
                    ("right.model", "model of the right main point"),
-                   ("status", "0 ok, 1 not converged, 2 no contact, 3 bad input, 4 patch at grid edge")]
+                   ("status", "0 ok, 1 not converged, 2 no contact, 3 bad input, 4 patch at grid "
+                              "edge, 5 derailed (a wheel touches beyond its flange tip)")]
 
 # The range each input and parameter is valid in (inclusive; the kernel answers BAD_INPUT
 # outside it, the wrapper logs which one): wide, physical, and safe from overflow.
