@@ -65,7 +65,7 @@ def run(ws, cases=None, model="exact"):
             pts = []
             for p, r in zip(w.points, w.results):
                 # the patch's pressure centroid along y_L (r.y is measured from the point)
-                yc = float((r.pressure * r.y).sum() / r.pressure.sum()) if r.Fn > 0 else 0.0
+                yc = r.pressure_centroid[1] if r.pressure_centroid else 0.0
                 pts.append({"y_rail": p.y_rail, "y_wheel": p.y_wheel, "y_centroid": yc,
                             "contact_angle": p.contact_angle, "rolling_radius": p.rolling_radius,
                             "xi": p.creepage[0], "eta": p.creepage[1], "phi": p.creepage[2],

@@ -210,3 +210,17 @@ def test_cli_contact_json_sweep_and_plot(tmp_path, capsys):
     text = capsys.readouterr().out
     assert "Fn[kN]" in text and "right" in text
     assert main(["contact", "--load-kn", "-1"]) == 2
+
+
+def test_pressure_centroid(uic):
+    """A Hertz patch's centroid is its centre; an asymmetric flange-root patch's lies off the
+    point toward where the patch extends."""
+    x = (np.arange(20) - 9.5) * 4e-4
+    gap = 0.5 * x[:, None] ** 2 + 0.8 * x[None, :] ** 2
+    r = wrdyn.contact.solve_patch(gap, 4e-4, 4e-4, MAT, normal_force=Q, model="kp")
+    assert np.allclose(r.pressure_centroid, (0.0, 0.0), atol=1e-9)
+    cg = uic.contact_geometry(1e-3, 0.0)
+    r = wrdyn.solve_contact(cg.right[0], normal_force=Q, mu=MU, model="exact")
+    yc = r.pressure_centroid[1]
+    lo, hi = r.y[r.pressure > 0].min(), r.y[r.pressure > 0].max()
+    assert lo < yc < hi and abs(yc) > 1e-5

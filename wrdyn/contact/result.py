@@ -48,6 +48,16 @@ class ContactResult:
         return -(self.tx * self.slip_x + self.ty * self.slip_y)
 
     @property
+    def pressure_centroid(self):
+        """(x, y) [m] of the patch's pressure centroid in the grid's coordinates (for a
+        wheel-rail point: from the point; CONTACT's "contact reference point" is such a
+        weighted centre), or None without a pressure grid or contact."""
+        if self.pressure is None or self.x is None or not (self.pressure > 0).any():
+            return None
+        w = self.pressure.sum()
+        return (float((self.pressure * self.x).sum() / w), float((self.pressure * self.y).sum() / w))
+
+    @property
     def in_contact(self):
         return self.status == "ok"
 
