@@ -2,7 +2,7 @@
 import numpy as np
 
 from .. import limits
-from ..errors import WrdynError, check_choice
+from ..errors import check_choice
 from . import fastsim_kernels as fk
 from .kalker_coefficients import kalker_coefficients
 from .result import ContactResult
@@ -30,7 +30,7 @@ def fastsim(a, b, normal_force, creepage, mu, material, nx=20, ny=20, bound="par
     mu = limits.friction(mu)
     limits.material(material)
     nx, ny = limits.cells("nx", nx), limits.cells("ny", ny)
-    check_choice("bound", bound, ("parabolic", "elliptic"))
+    check_choice("bound", bound, BOUNDS)
     xi, eta, phi = check_creepage(creepage)
     c11, c22, c23 = kalker_coefficients(a / b, material.nu)
     grids = [np.empty((nx, ny)) for _ in range(8)]

@@ -25,7 +25,8 @@ from ..kernels.status import BAD_INPUT, EDGE, NO_CONTACT, NOT_CONVERGED, OK
 from ..geometry.gap_kernels import gap_grid, strip_gap
 from ..geometry.kernels import PT_A, PT_B, PT_GAP, PT_NZ
 from .exact.kernel import (EX_AREA, EX_EDGE, EX_FN, EX_FX, EX_FY, EX_MZ, EX_PEN, EX_PMAX,
-                           SPIN_SHIFT, exact_solve)
+                           exact_solve)
+from .exact.steady_rolling import SPIN_SHIFT
 from .fastsim_kernels import BOUND_PARABOLIC, fastsim
 from .hertz_kernels import HZ_AX, HZ_BY, HZ_P0, HZ_PEN, hertz
 from .kalker_coefficients import kalker_cij

@@ -151,11 +151,12 @@ def _scale_points(pts, n, sgn, pose, f, ws, pout, wout):
 
 @kernel
 def solve_side(pts, n, sgn, pose, prof, kind, model, force_mode, Q, creep, mu, mat, thr, dxy,
-               resn, tab_g, tab_v, ws, grids, grids2, fn, pout, wout):
+               resn, tab_g, tab_v, ws, grids, grids2, fn, pout, wout, y_tip):
     """All points of one wheel: under its vertical load Q [N] (force_mode), else each point
     pressed by its own interpenetration (the pose's negative gap); creepages creep[n, 3];
     per-point results pout[n, PO_SIZE], wheel totals wout[WH_SIZE]. A wheel none of whose
-    points touches has status NO_CONTACT.
+    points touches has status NO_CONTACT; one touching beyond its flange tip y_tip [m, wheel
+    profile] is DERAILED (its forces those of that contact).
 
     Under a load, the vertical force on the wheelset, normal AND tangential parts, carries Q:
     the normal load Qn shared by :func:`load_split` is updated as Qn <- Qn Q / Fz until
@@ -191,6 +192,9 @@ def solve_side(pts, n, sgn, pose, prof, kind, model, force_mode, Q, creep, mu, m
     wout[WH_NPTS] = n
     if wout[WH_FN] == 0.0 and st == OK:
         st = NO_CONTACT
+    for i in range(n):
+        if pts[i, PT_S] < y_tip and st != BAD_INPUT:
+            st = DERAILED
     wout[WH_STATUS] = st
     return st
 
@@ -242,10 +246,6 @@ def batch(dys, yaws, vel, loads, models, kind, mu, mat, thr, dxy, resn, prof, ma
             for m in range(models.shape[0]):
                 s = solve_side(pts, n, sgn, pose, prof, kind, models[m], True, loads[p, side], creep,
                                mu, mat, thr, dxy, resn, tab_g, tab_v, ws, grids, grids2, fn,
-                               pout[p, m, side], wout[p, m, side])
-                for i in range(n):
-                    if pts[i, PT_S] < y_tip and s != BAD_INPUT:
-                        s = DERAILED
-                        wout[p, m, side, WH_STATUS] = DERAILED
+                               pout[p, m, side], wout[p, m, side], y_tip)
                 worst = max(worst, s)
     return worst

@@ -8,9 +8,9 @@ bad input returns BAD_INPUT (the wrapper answers fmi2Error), no contact is a res
 import math
 
 from ..kernels import kernel
-from ..kernels.status import BAD_INPUT, DERAILED, NO_CONTACT, OK
+from ..kernels.status import BAD_INPUT, NO_CONTACT, OK
 from ..geometry.creepage_kernels import kinematic_creepage
-from ..geometry.kernels import PT_GAP, PT_S, PT_Y, contact_points, solve_roll
+from ..geometry.kernels import PT_GAP, PT_Y, contact_points, solve_roll
 from ..contact.point_kernels import PO_MODEL
 from ..contact.wheel_kernels import WH_FN, WH_SIZE, solve_side
 from .variables import INPUTS, OUTPUTS, REAL_PARAMETERS, limit_vectors
@@ -95,10 +95,7 @@ def fmu_step(inp, par, out, D, W):
         pose[3] = zc
         q = q_left if side == 0 else q_right
         st = solve_side(pts, n, sgn, pose, prof, kind, model, mode == 0, q, creep, mu, mat, thr,
-                        dxy, resn, tab_g, tab_v, ws, grids, grids2, fn, pout, wout)
-        for i in range(n):
-            if pts[i, PT_S] < cst[C_TIP] and st != BAD_INPUT:
-                st = DERAILED            # touching beyond the flange tip
+                        dxy, resn, tab_g, tab_v, ws, grids, grids2, fn, pout, wout, cst[C_TIP])
         if st != OK and st != NO_CONTACT:
             worst = max(worst, st)
         elif st == NO_CONTACT and worst == OK:

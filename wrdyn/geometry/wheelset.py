@@ -17,7 +17,7 @@ import numpy as np
 from scipy.interpolate import CubicHermiteSpline
 
 from .. import limits
-from ..errors import WrdynError, check_choice, check_finite, check_range
+from ..errors import WrdynError, check_choice, check_range
 from ..profiles import load_rail, load_wheel
 from ..profiles.profile import ppoly_arrays
 from ..profiles.readers import TAPE_FROM_BACK

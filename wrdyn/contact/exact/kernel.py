@@ -21,8 +21,8 @@ from ..kalker_coefficients import kalker_cij, table
 from .convolution import FFT_MIN, place_kernel
 from .influence import build_kernels
 from .normal import dense_matrix, polonsky_keer
-from .steady_rolling import (DENSE_MAX, NEWTON_MAX, SPIN_SHIFT, build_operator,
-                             difference_kernels, steady_rolling)
+from .steady_rolling import (DENSE_MAX, NEWTON_MAX, build_operator, difference_kernels,
+                             steady_rolling)
 
 EX_FN, EX_FX, EX_FY, EX_MZ, EX_PEN, EX_AREA, EX_PMAX, EX_NIT, EX_TIT, EX_OPS, EX_EDGE, \
     EX_DENSE = range(12)

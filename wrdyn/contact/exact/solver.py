@@ -8,6 +8,7 @@ from ...errors import WrdynError
 from ...kernels.status import NO_CONTACT, STATUS_TEXT
 from ..result import ContactResult
 from . import kernel as ek
+from .steady_rolling import SPIN_SHIFT
 
 NORMAL_TOL = 1e-9       # load-relative change of the pressure per CG iteration
 TANGENTIAL_TOL = 1e-6   # largest traction change, relative to mu max(p)
@@ -22,7 +23,7 @@ def _workspace(nx, ny):
 
 def exact(gap, dx, dy, material, normal_force, penetration, creepage, mu,
           normal_tol=NORMAL_TOL, tangential_tol=TANGENTIAL_TOL, max_iter=500,
-          dense_max=ek.DENSE_MAX, warm_start=None, spin_shift=ek.SPIN_SHIFT):
+          dense_max=ek.DENSE_MAX, warm_start=None, spin_shift=SPIN_SHIFT):
     """Normal problem (Polonsky-Keer, prescribed load or penetration), then steady rolling.
 
     The workspace is cached per grid shape and reused between calls: call it from one

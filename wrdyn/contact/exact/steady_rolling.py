@@ -1,5 +1,14 @@
-"""njit kernel: steady rolling (the problem is stated in :mod:`tangential`) by a damped
-semismooth Newton method.
+"""njit kernel: steady rolling with Coulomb friction on the half-space (seed eq. 17-19),
+Kalker's exact theory discretised as in CONTACT, by a damped semismooth Newton method.
+
+Unknown: traction q = (qx, qy) on the wheel in every element of the contact area (p > 0).
+Slip per unit rolling speed (material flows from the leading edge at large x toward -x):
+
+    s_I = w_I + (u_I - u_I+) / hx,     w = (xi - phi y, eta + phi x),
+
+with I+ the element upstream of I (x + hx) and u = A q the tangential displacement difference
+(offset kernels of :mod:`influence`), i.e. s = w + T q with T = D A. Conditions: adhesion
+s_I = 0 with |q_I| <= mu p_I, or slip |q_I| = mu p_I with q_I opposite to s_I.
 
 The operator ``T = D A`` over the contact area is applied either as a dense matrix (at most
 ``DENSE_MAX`` contact elements: formed once, loop products (kernels.linalg), float32 for Krylov
