@@ -200,23 +200,21 @@ fmi2Status fmi2SetupExperiment(fmi2Component c, fmi2Boolean tol_def, fmi2Real to
     (void)tol_def; (void)tol; (void)stop_def; (void)stop;
     return set_time(enter(c, S_INSTANTIATED, "fmi2SetupExperiment"), t0);
 }
+/* enter() and, when allowed, the move to state `to` */
+static Instance *move_to(fmi2Component c, int allowed, int to, const char *fn) {
+    Instance *s = enter(c, allowed, fn);
+    if (s) s->fmi_state = to;
+    return s;
+}
 fmi2Status fmi2EnterInitializationMode(fmi2Component c) {
-    Instance *s = enter(c, S_INSTANTIATED, "fmi2EnterInitializationMode");
-    if (!s) return fmi2Error;
-    s->fmi_state = S_INIT;
-    return fmi2OK;
+    return move_to(c, S_INSTANTIATED, S_INIT, "fmi2EnterInitializationMode") ? fmi2OK : fmi2Error;
 }
 fmi2Status fmi2ExitInitializationMode(fmi2Component c) {
-    Instance *s = enter(c, S_INIT, "fmi2ExitInitializationMode");
-    if (!s) return fmi2Error;
-    s->fmi_state = S_RUNNING;
-    return compute(s);
+    Instance *s = move_to(c, S_INIT, S_RUNNING, "fmi2ExitInitializationMode");
+    return s ? compute(s) : fmi2Error;
 }
 fmi2Status fmi2Terminate(fmi2Component c) {
-    Instance *s = enter(c, S_INIT | S_RUNNING, "fmi2Terminate");
-    if (!s) return fmi2Error;
-    s->fmi_state = S_TERMINATED;
-    return fmi2OK;
+    return move_to(c, S_INIT | S_RUNNING, S_TERMINATED, "fmi2Terminate") ? fmi2OK : fmi2Error;
 }
 fmi2Status fmi2Reset(fmi2Component c) {
     Instance *s = enter(c, S_ANY, "fmi2Reset");
