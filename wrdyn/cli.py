@@ -65,7 +65,7 @@ def build_parser():
                     "Units: SI everywhere (m, rad, N, Pa, s; spin creepage 1/m), except options "
                     "whose names say otherwise (--dy-mm in millimetres, --yaw-mrad in milliradians). "
                     "Track axes: x forward, y right, z up; dy > 0 moves the wheelset to the right; "
-                    "yaw > 0 turns it anticlockwise seen from above.",
+                    "yaw > 0 turns its forward axis toward +y (clockwise seen from above).",
         formatter_class=argparse.RawDescriptionHelpFormatter)
     sub = p.add_subparsers(dest="command", required=True)
     g = sub.add_parser("geometry", help="contact points of a wheelset position (table or JSON, SI)",
@@ -91,6 +91,8 @@ def build_parser():
     add_paper(sub)
     from .cli_simulate import add_parser as add_simulate
     add_simulate(sub, _wheelset_args)
+    from .cli_bench import add_parser as add_bench
+    add_bench(sub)
     return p
 
 

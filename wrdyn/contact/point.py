@@ -36,6 +36,21 @@ def thresholds():
     return np.array([t["t1"], t["w1"], t["t2"], t["w2"]], dtype=np.float64), rec
 
 
+def check_thresholds(value):
+    """The switch thresholds as float64[4] (t1, w1, t2, w2); None = the calibrated ones."""
+    if value is None:
+        return thresholds()[0]
+    try:
+        t = [float(v) for v in value]
+    except (TypeError, ValueError):
+        raise WrdynError(f"thresholds must be (t1, w1, t2, w2), got {value!r}") from None
+    if len(t) != 4 or not all(np.isfinite(t)) or min(t) < 0 or t[0] > t[2] or \
+            t[1] > t[0] or t[3] > t[2]:
+        raise WrdynError("thresholds must be four finite numbers (t1, w1, t2, w2) with "
+                         f"0 <= w1 <= t1 <= t2 and 0 <= w2 <= t2, got {value!r}")
+    return np.array(t)
+
+
 def point_workspace(nx_max=GRID_MAX, ny_max=GRID_MAX, warm_slots=0):
     """Workspace tuple of :func:`point_kernels.solve_point` for grids up to nx_max x ny_max.
 
@@ -85,7 +100,8 @@ def mat_array(material):
 
 
 def solve_contact(point, normal_force=None, penetration=None, creepage=None, mu=0.3,
-                  material=STEEL, model="auto", gap="asymmetric", dx=None, dy=None):
+                  material=STEEL, model="auto", gap="asymmetric", dx=None, dy=None,
+                  thresholds=None):
     """Solve the contact patch of a geometry contact point (SI units).
 
     point: a :class:`wrdyn.ContactPoint` (from ``Wheelset.contact_geometry``);
@@ -97,7 +113,10 @@ def solve_contact(point, normal_force=None, penetration=None, creepage=None, mu=
     switch), "hertz-fastsim" (always the point's elliptic gap A x^2 + B y^2), "kp", "exact";
     gap: "elliptic" | "nonelliptic" | "asymmetric", the gap grid of KP and the exact solver;
     dx, dy [m]: their grid spacing (default: 40 (KP) and 28 (exact) cells over the estimated
-    patch box, which is grown while the patch touches its edge).
+    patch box, which is grown while the patch touches its edge); thresholds: the switch's
+    (t1, w1, t2, w2) for model="auto" (default the calibrated ones, models/switch/): below
+    t1 - w1 Hertz + FASTSIM, from t1 + w1 to t2 - w2 KP, beyond t2 + w2 exact, blended
+    inside the bands.
 
     Returns a ContactResult: forces ON THE WHEEL in the point's contact frame, Mz about the
     contact point, grids with x, y from the contact point; ``model`` the model that was used
@@ -133,7 +152,7 @@ def solve_contact(point, normal_force=None, penetration=None, creepage=None, mu=
     wsd = cg.wheelset
     prof = (wsd._wbp, wsd._wc, wsd._rbp, wsd._rc, float(wsd.nominal_radius), float(wsd._eta0))
     out = np.zeros(pk.PO_SIZE)
-    thr, _ = thresholds()
+    thr = check_thresholds(thresholds)
     st = pk.solve_point(point._record, pose, prof, kind, m, force_mode, load, xi, eta, phi, mu,
                         mat, thr, dxy, np.array(AUTO_RESOLUTION, dtype=np.int64), g, v, ws,
                         grids, grids2, out)

@@ -38,14 +38,35 @@ class WearResult:
     bands: dict
 
 
+def strip_dx(result):
+    """Element length along x [m] of each lateral strip (column) of a result's grid: one
+    value on the uniform grids of KP and the exact solver, each strip its own on FASTSIM's
+    (nx elements over the strip's own length)."""
+    x = result.x
+    if x.shape[0] < 2:
+        return np.zeros(x.shape[1])
+    return np.abs(x[1, :] - x[0, :])
+
+
+def usfd_rate(result):
+    """The patch's USFD wear rate: material lost per metre rolled [ug/m], the sum of
+    k dA over the elements in contact."""
+    if result.status != "ok" or result.pressure is None or result.slip_x is None:
+        return 0.0
+    index = np.hypot(result.tx, result.ty) * 1e-6 * result.slip
+    y = result.y[0]
+    dy = float(np.abs(y[1] - y[0])) if y.size > 1 else 0.0
+    area = strip_dx(result)[None, :] * dy * 1e6                   # mm^2
+    return float((wear_rate(index) * (result.pressure > 0) * area).sum())
+
+
 def usfd_wear(result, density=7850.0):
     """USFD wear of a ContactResult with slip grids (exact, KP or FASTSIM)."""
     rho = check_positive("density", density)
     t = np.hypot(result.tx, result.ty) * 1e-6                 # N/mm^2
     index = t * result.slip
     rate = wear_rate(index)                                    # ug / (m mm^2)
-    x = result.x
-    dx = float(np.abs(np.diff(x[:, 0])).min()) if x.shape[0] > 1 else 0.0
+    dx = strip_dx(result)[None, :]
     # ug/(m mm^2) * m -> ug/mm^2 -> kg/m^2 (1 ug/mm^2 = 1e-9 kg / 1e-6 m^2 = 1e-3 kg/m^2)
     depth_el = rate * dx * 1e-3 / rho                          # m per element and passage
     inside = result.pressure > 0

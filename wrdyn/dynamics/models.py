@@ -114,6 +114,8 @@ class Model:
 
     #: FASTSIM elements per strip and strips (the contact API's 20 by default)
     fastsim_cells = 20
+    #: the switch's (t1, w1, t2, w2) for "auto" wheelsets; None = models/switch/ calibration
+    switch_thresholds = None
 
     def __init__(self, assembly, prefixes, geometry, wheelset=None, material=None, dx=0.0):
         self.assembly = assembly
@@ -148,14 +150,24 @@ class Model:
             names += [p + n for n in wheel_channels()]
         return names
 
-    def with_contact(self, contact):
-        """The same model with another contact model name for every wheelset."""
+    def with_contact(self, contact, gap=None, dx=None, thresholds=None):
+        """The same model with another contact model name for every wheelset; optionally
+        another gap grid ("elliptic" | "nonelliptic" | "asymmetric"), element size dx [m] of
+        KP and the exact solver (0 = sized from each patch) and, for "auto", the switch's
+        thresholds (t1, w1, t2, w2)."""
         import copy
+        from ..contact.point import check_thresholds
         m = copy.deepcopy(self)
         for w in m.assembly.wheelsets:
             if w[W_CONTACT] == LINEAR:
                 raise WrdynError("the linear model has linear creep; build a model on a wheelset")
             w[W_MODEL] = MODELS[check_choice("contact", contact, tuple(MODELS))]
+            if gap is not None:
+                w[W_GAP] = GAPS[check_choice("gap", gap, tuple(GAPS))]
+        if dx is not None:
+            m.dx = 0.0 if dx == 0 else check_range("dx", dx, 1e-5, 5e-3, "m")
+        if thresholds is not None:
+            m.switch_thresholds = tuple(check_thresholds(thresholds))
         return m
 
 

@@ -45,6 +45,8 @@ def contact_arrays(model, warm_start=True):
     W[8][2] = nu
     W[9][0] = W[9][1] = model.dx
     W[11][2] = model.fastsim_cells
+    if model.switch_thresholds is not None:
+        W[10][:] = model.switch_thresholds
     return D, W
 
 

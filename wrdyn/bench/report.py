@@ -1,0 +1,205 @@
+"""Judging the strategies from the store: statistics, the terminal table, summary.json's
+``strategies`` block, pareto.png and the per-scenario error maps.
+
+Force error of a patch: |(Fx, Fy) - (Fx, Fy)_ref| / (mu Fn_ref), in % of mu N (the vector
+difference, so no direction is favoured). Area and pmax: |x - x_ref| / x_ref in %. USFD wear:
+|W - W_ref| / W_ref in % over the cases whose reference wears at least 1 % of the scenario's
+median wear (a patch in full stick has no wear to be relative to). Cost: the solve's median
+time on its worker [us]; ``cost_vs_exact`` the ratio of mean costs against the exact strategy
+in the same scenario (same run, same workers).
+Run scenarios: the pointwise deviation |y(t) - y_ref(t)| / max |y_ref| gives p50, p95, max in
+%; ``mean_cost_us`` is the wall time per right-hand-side evaluation (RK4 at 2 ms: four per
+step), ``wall_s_per_simulated_s`` the run's.
+"""
+import numpy as np
+
+TOL = 2.0          # % of mu N: the switch's accuracy rule
+
+
+def _pct(a, q):
+    return float(np.percentile(a, q)) if len(a) else None
+
+
+def _rel(x, ref):
+    return abs(x - ref) / ref * 100.0 if ref > 0 else None
+
+
+def point_stats(scenario, values, strategy):
+    """Statistics of one strategy over one patch/point scenario's stored values."""
+    k = strategy.key
+    err, area, pmax, wear, cost, models = [], [], [], [], [], {}
+    failed = skipped = 0
+    wref = [v["ref"]["wear"] for v in values if v.get("ref", {}).get("status") == "ok"]
+    wpos = [w for w in wref if w > 0]
+    wfloor = 0.01 * float(np.median(wpos)) if wpos else np.inf
+    for v in values:
+        ref, m = v.get("ref"), v.get(k)
+        if m is None:
+            skipped += 1
+            continue
+        if "error" in m or m["status"] != "ok":
+            failed += 1
+            continue
+        if ref is None or ref["status"] != "ok":
+            skipped += 1
+            continue
+        mu = v["mu"]
+        err.append(np.hypot(m["Fx"] - ref["Fx"], m["Fy"] - ref["Fy"]) / (mu * ref["Fn"]) * 100)
+        for lst, name in ((area, "area"), (pmax, "pmax")):
+            e = _rel(m[name], ref[name])
+            if e is not None:
+                lst.append(e)
+        if ref["wear"] >= wfloor:
+            wear.append(_rel(m["wear"], ref["wear"]))
+        cost.append(m["cost_us"])
+        models[m["model"]] = models.get(m["model"], 0) + 1
+    if not err:
+        return None
+    err = np.array(err)
+    return {"cases": int(err.size), "failed": failed, "p50": _pct(err, 50), "p95": _pct(err, 95),
+            "max": float(err.max()), "within_2pct": float((err <= TOL).mean()),
+            "mean_cost_us": float(np.mean(cost)), "median_cost_us": float(np.median(cost)),
+            "area_p50": _pct(area, 50), "area_p95": _pct(area, 95),
+            "pmax_p50": _pct(pmax, 50), "pmax_p95": _pct(pmax, 95),
+            "wear_p50": _pct(wear, 50), "wear_p95": _pct(wear, 95), "wear_cases": len(wear),
+            "models": models}
+
+
+def run_stats(value, ref):
+    from .timedomain import deviation
+    d = deviation(value, ref)
+    y = np.interp(ref["t"], value["t"], value["y"])
+    dev = np.abs(y - ref["y"]) / (float(np.max(np.abs(ref["y"]))) or 1.0) * 100
+    evals = 4 * ref["t"][-1] / 2e-3
+    out = {"cases": 1, "failed": 0, "p50": _pct(dev, 50), "p95": _pct(dev, 95),
+           "max": float(dev.max()), "trajectory_deviation": d["trajectory"],
+           "wall_s_per_simulated_s": value["cost_s_per_s"],
+           "mean_cost_us": value["cost_s_per_s"] * ref["t"][-1] / evals * 1e6}
+    if d["critical"] is not None:
+        out["critical_speed_deviation"] = d["critical"]
+        out["critical_speed_m_s"] = d["critical_m_s"]
+    out["critical_speed_reference_m_s"] = ref["critical"]
+    return out
+
+
+def aggregate(scenarios, strategies, stored):
+    """{strategy name: {scenario: stats}} from the stored values {key: value}."""
+    out = {s.name: {} for s in strategies}
+    for sc in scenarios:
+        if sc.kind == "run":
+            ref = stored.get(f"{sc.name}/ref")
+            if ref is None:
+                continue
+            for s in strategies:
+                key = f"{sc.name}/{s.key}"
+                if key in sc.cases and key in stored:
+                    out[s.name][sc.name] = run_stats(stored[key], ref)
+                elif s.model == "exact" and key not in sc.cases:
+                    out[s.name][sc.name] = run_stats(ref, ref)
+            continue
+        values = [dict(stored[k], mu=c["mu"]) for k, c in sc.cases.items() if k in stored]
+        for s in strategies:
+            st = point_stats(sc.name, values, s)
+            if st is not None:
+                out[s.name][sc.name] = st
+        ex = out.get("exact", {}).get(sc.name)
+        for s in strategies:
+            st = out[s.name].get(sc.name)
+            if st is not None and ex is not None:
+                st["cost_vs_exact"] = st["mean_cost_us"] / ex["mean_cost_us"]
+    return out
+
+
+def table(stats):
+    """The terminal table (one row per strategy and scenario)."""
+    def f(v, fmt):
+        return "-" if v is None else format(v, fmt)
+    lines = [f"{'strategy':16s} {'scenario':17s} {'cases':>5s} {'fail':>4s} {'p50%':>7s} "
+             f"{'p95%':>7s} {'max%':>7s} {'<=2%':>6s} {'cost us':>9s} {'x exact':>8s} "
+             f"{'area p95%':>9s} {'pmax p95%':>9s} {'wear p50%':>9s}"]
+    for name, per in stats.items():
+        for sc, s in per.items():
+            lines.append(
+                f"{name:16s} {sc:17s} {s['cases']:5d} {s['failed']:4d} {f(s['p50'], '7.2f')} "
+                f"{f(s['p95'], '7.2f')} {f(s['max'], '7.2f')} "
+                f"{f(None if s.get('within_2pct') is None else 100 * s['within_2pct'], '5.1f'):>6s} "
+                f"{f(s['mean_cost_us'], '9.1f')} {f(s.get('cost_vs_exact'), '8.4f')} "
+                f"{f(s.get('area_p95'), '9.2f')} {f(s.get('pmax_p95'), '9.2f')} "
+                f"{f(s.get('wear_p50'), '9.2f')}")
+    return "\n".join(lines)
+
+
+def pareto_png(stats, path):
+    """Error (p95, % of mu N) against mean cost per evaluation, per strategy and scenario."""
+    from ..plots import _plt
+    plt = _plt()
+    fig, ax = plt.subplots(figsize=(7.5, 5))
+    markers = "osD^vP*Xh<>"
+    scen = sorted({sc for per in stats.values() for sc in per})
+    colors = plt.rcParams["axes.prop_cycle"].by_key()["color"]
+    for i, (name, per) in enumerate(stats.items()):
+        for sc, s in per.items():
+            j = scen.index(sc)
+            ax.loglog(s["mean_cost_us"], max(s["p95"], 1e-3), markers[i % len(markers)],
+                      color=colors[j % len(colors)], ms=7, mfc="none" if "run" in sc else None)
+    for i, name in enumerate(stats):
+        ax.plot([], [], markers[i % len(markers)], color="k", mfc="none", label=name)
+    for j, sc in enumerate(scen):
+        ax.plot([], [], "s", color=colors[j % len(colors)], label=sc)
+    ax.axhline(TOL, color="k", ls=":", lw=1)
+    ax.set_xlabel("mean cost per evaluation [us] (runs: per right-hand side)")
+    ax.set_ylabel("p95 error [% of mu N] (runs: lateral deviation, % of amplitude)")
+    ax.set_title("switching strategies: error against cost")
+    ax.grid(True, which="both", alpha=0.3)
+    ax.legend(fontsize=7, ncol=2, loc="best")
+    fig.tight_layout()
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+
+
+def error_map_png(scenario, strategies, stored, path):
+    """Per strategy, each case's force error [% of mu N] over the scenario's coordinates:
+    dy [mm] and yaw [mrad] for wheel-rail points (the worst case at each position), creepage
+    magnitude and shape a/b for the Hertzian bank."""
+    from ..plots import _plt
+    plt = _plt()
+    pts = []
+    for k, c in scenario.cases.items():
+        v = stored.get(k)
+        if v is None or v.get("ref", {}).get("status") != "ok":
+            continue
+        ref = v["ref"]
+        row = []
+        for s in strategies:
+            m = v.get(s.key)
+            ok = m is not None and "error" not in m and m.get("status") == "ok"
+            row.append(np.hypot(m["Fx"] - ref["Fx"], m["Fy"] - ref["Fy"]) / (c["mu"] * ref["Fn"])
+                       * 100 if ok else np.nan)
+        xy = (c["dy"] * 1e3, c["yaw"] * 1e3) if c["kind"] == "point" else \
+            (max(c["magnitude"], 0.03), c["a_over_b"])
+        pts.append((*xy, *row))
+    if not pts:
+        return False
+    a = np.array(pts)
+    keep = [i for i in range(len(strategies)) if np.isfinite(a[:, 2 + i]).any()]
+    n = len(keep)
+    fig, axes = plt.subplots(1, n, figsize=(3.2 * n + 1, 3.4), squeeze=False, sharey=True)
+    vmax = max(np.nanpercentile(a[:, 2:], 99), 2 * TOL)
+    for ax, i in zip(axes[0], keep):
+        order = np.argsort(a[:, 2 + i])
+        sc = ax.scatter(a[order, 0], a[order, 1], c=a[order, 2 + i], cmap="viridis", vmin=0,
+                        vmax=vmax, s=18)
+        ax.set_title(strategies[i].name, fontsize=9)
+        if scenario.kind == "point":
+            ax.set_xlabel("dy [mm]")
+        else:
+            ax.set_xscale("log")
+            ax.set_yscale("log")
+            ax.set_xlabel("creepage / saturation creepage")
+        ax.grid(True, alpha=0.3)
+    axes[0][0].set_ylabel("yaw [mrad]" if scenario.kind == "point" else "a/b")
+    fig.colorbar(sc, ax=axes[0].tolist(), label="force error [% of mu N]")
+    fig.suptitle(f"{scenario.name}: force error against the exact solver", fontsize=10)
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return True

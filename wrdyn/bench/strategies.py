@@ -1,0 +1,129 @@
+"""Contact strategies: which model a patch gets, with its settings.
+
+A strategy is data: ``Strategy(name, model, thresholds=None, gap="asymmetric", dx_mm=None,
+cells=24)``. ``model`` is one of the contact API's models ("hertz-fastsim", "kp", "exact") or
+"auto" (the nonellipticity switch) with the switch's thresholds (t1, w1, t2, w2; None = the
+calibrated ones in models/switch/thresholds.json). ``gap`` is the gap grid of KP and the exact
+solver on wheel-rail points, ``dx_mm`` their element size [mm] (None: sized from each patch,
+the contact API's default), ``cells`` the elements per side on the Hertzian bank's patches.
+
+Built in: hertz-fastsim, kp, exact, auto. More from a TOML file (``load_toml``)::
+
+    [[strategy]]
+    name = "auto-wide-kp"
+    model = "auto"
+    thresholds = [0.03, 0.005, 0.2, 0.02]     # t1, w1, t2, w2
+
+    [[strategy]]
+    name = "exact-coarse"
+    model = "exact"
+    dx_mm = 0.8
+"""
+import hashlib
+import json
+import tomllib
+from dataclasses import asdict, dataclass
+
+from ..contact.point import check_thresholds
+from ..errors import WrdynError, check_choice, check_range
+
+MODELS = ("hertz-fastsim", "kp", "exact", "auto")
+GAPS = ("elliptic", "nonelliptic", "asymmetric")
+
+
+@dataclass(frozen=True)
+class Strategy:
+    name: str
+    model: str
+    thresholds: tuple = None
+    gap: str = "asymmetric"
+    dx_mm: float = None
+    cells: int = 24
+
+    def __post_init__(self):
+        if not isinstance(self.name, str) or not self.name or "/" in self.name:
+            raise WrdynError(f"strategy name must be a non-empty string without '/', got {self.name!r}")
+        check_choice("model", self.model, MODELS)
+        check_choice("gap", self.gap, GAPS)
+        if self.thresholds is not None:
+            if self.model != "auto":
+                raise WrdynError(f"strategy {self.name!r}: thresholds belong to model 'auto', "
+                                 f"not {self.model!r}")
+            object.__setattr__(self, "thresholds",
+                               tuple(float(v) for v in check_thresholds(self.thresholds)))
+        if self.dx_mm is not None:
+            object.__setattr__(self, "dx_mm", check_range("dx_mm", self.dx_mm, 0.01, 5.0, "mm"))
+        if isinstance(self.cells, bool) or not isinstance(self.cells, int) or not 8 <= self.cells <= 96:
+            raise WrdynError(f"strategy {self.name!r}: cells must be an integer in [8, 96], got {self.cells!r}")
+
+    @property
+    def key(self):
+        """Name and a digest of the definition: a changed definition under the same name is a
+        new strategy to the store (its old results are not reused)."""
+        d = json.dumps(asdict(self), sort_keys=True)
+        return f"{self.name}@{hashlib.sha1(d.encode()).hexdigest()[:8]}"
+
+    def solve_point(self, point, normal_force, creepage, mu, material):
+        """ContactResult of a wheel-rail contact point (wrdyn.solve_contact)."""
+        from ..contact.point import solve_contact
+        dx = None if self.dx_mm is None else self.dx_mm * 1e-3
+        return solve_contact(point, normal_force=normal_force, creepage=creepage, mu=mu,
+                             material=material, model=self.model, gap=self.gap, dx=dx, dy=dx,
+                             thresholds=self.thresholds)
+
+
+BUILTIN = {s.name: s for s in (Strategy("hertz-fastsim", "hertz-fastsim"), Strategy("kp", "kp"),
+                               Strategy("exact", "exact"), Strategy("auto", "auto"))}
+
+
+def user_auto(values, name="auto-user"):
+    """auto with the user's thresholds: 't1,w1,t2,w2' or four numbers."""
+    if isinstance(values, str):
+        try:
+            values = [float(v) for v in values.split(",")]
+        except ValueError:
+            raise WrdynError(f"thresholds must be t1,w1,t2,w2, got {values!r}") from None
+    return Strategy(name, "auto", thresholds=tuple(values))
+
+
+def load_toml(path):
+    """Strategies of a TOML file ([[strategy]] tables; see the module docstring)."""
+    try:
+        with open(path, "rb") as fh:
+            doc = tomllib.load(fh)
+    except OSError as e:
+        raise WrdynError(f"strategy file {str(path)!r}: {e.strerror}") from None
+    except tomllib.TOMLDecodeError as e:
+        raise WrdynError(f"strategy file {str(path)!r}: {e}") from None
+    items = doc.get("strategy")
+    if not isinstance(items, list) or not items:
+        raise WrdynError(f"strategy file {str(path)!r}: no [[strategy]] tables")
+    out = []
+    known = {"name", "model", "thresholds", "gap", "dx_mm", "cells"}
+    for i, it in enumerate(items):
+        extra = set(it) - known
+        if extra:
+            raise WrdynError(f"strategy file {str(path)!r}, strategy {i + 1}: unknown keys "
+                             f"{sorted(extra)} (known: {sorted(known)})")
+        if "name" not in it or "model" not in it:
+            raise WrdynError(f"strategy file {str(path)!r}, strategy {i + 1}: needs name and model")
+        th = it.get("thresholds")
+        out.append(Strategy(it["name"], it["model"], tuple(th) if th is not None else None,
+                            it.get("gap", "asymmetric"), it.get("dx_mm"), it.get("cells", 24)))
+    return out
+
+
+def select(names=None, thresholds=None, toml=None):
+    """The run's strategies: built-in names (default all), auto-user from thresholds, and a
+    TOML file's; names must be unique."""
+    out = [BUILTIN[check_choice("strategy", n, tuple(BUILTIN))] for n in (names or BUILTIN)]
+    if thresholds is not None:
+        out.append(user_auto(thresholds))
+    if toml is not None:
+        out += load_toml(toml)
+    seen = set()
+    for s in out:
+        if s.name in seen:
+            raise WrdynError(f"strategy name {s.name!r} is given twice")
+        seen.add(s.name)
+    return out

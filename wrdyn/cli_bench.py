@@ -1,0 +1,71 @@
+"""``wrdyn bench switch``: switching strategies against the exact solver on Dask."""
+import argparse
+
+
+def add_parser(sub):
+    p = sub.add_parser("bench", help="benchmarks: `wrdyn bench switch` compares contact strategies",
+                       description="Benchmarks of the contact strategies.")
+    bsub = p.add_subparsers(dest="bench", required=True)
+    s = bsub.add_parser(
+        "switch", help="contact strategies over scenarios against the exact solver (Dask)",
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+        description="Runs contact strategies (single models, the switch 'auto' with its "
+                    "calibrated or your thresholds, strategies from a TOML file) over scenarios "
+                    "(the 3220-case Hertzian bank, wheel-rail position banks on S1002/UIC60, "
+                    "S1002CN/CN60 and a measured worn pair, positions recorded from time "
+                    "simulations, and whole simulations) and judges them against Kalker's exact "
+                    "theory.\n\n"
+                    "Units: force error in % of mu N (|dF| / (mu Fn), the vector difference of "
+                    "Fx, Fy); area, pmax and USFD wear errors in % of the reference; cost in "
+                    "microseconds per evaluation (median solve time on a worker); run "
+                    "scenarios: lateral deviation in % of the exact run's amplitude, critical "
+                    "speed in m/s.\n\n"
+                    "Engine: a Dask LocalCluster with one worker per core (--workers N), a "
+                    "running cluster (--scheduler tcp://host:8786 or $DASK_SCHEDULER_ADDRESS), or "
+                    "this process (--workers 0). Every finished case goes to DIR/store.sqlite at "
+                    "once; --resume computes only what is missing. Writes DIR/summary.json, "
+                    "DIR/pareto.png and DIR/errors_<scenario>.png and prints the table.")
+    s.add_argument("--out", required=True, metavar="DIR", help="output directory (store, summary, figures)")
+    s.add_argument("--quick", action="store_true",
+                   help="reduced set (every 20th bank case, coarse position banks, 0.2 s run, no "
+                        "critical-speed ramp): under 3 minutes on 2 cores with a warm numba cache")
+    s.add_argument("--strategies", default=None, metavar="A,B",
+                   help="built-in strategies (default all: hertz-fastsim,kp,exact,auto)")
+    s.add_argument("--thresholds", default=None, metavar="T1,W1,T2,W2",
+                   help="add 'auto-user': the switch with these thresholds (nonellipticity measure, "
+                        "dimensionless; see models/switch/thresholds.json)")
+    s.add_argument("--strategy-file", default=None, metavar="TOML",
+                   help="more strategies ([[strategy]] name, model, thresholds, gap, dx_mm, cells)")
+    s.add_argument("--scenarios", default=None, metavar="A,B",
+                   help="hertzian, s1002-uic60, s1002cn-cn60, worn, tangent-recorded, curve-recorded, "
+                        "tangent-run, critical-speed (default all; --quick: all but critical-speed)")
+    s.add_argument("--workers", type=int, default=None,
+                   help="LocalCluster worker processes (default: one per core; 0 = in this process)")
+    s.add_argument("--scheduler", default=None, metavar="ADDRESS",
+                   help="use a running Dask scheduler (tcp://host:8786)")
+    s.add_argument("--resume", action="store_true", help="continue the run stored in DIR")
+    s.add_argument("--overwrite", action="store_true", help="discard the run stored in DIR and start again")
+    s.add_argument("--retry-failed", action="store_true",
+                   help="with --resume: compute again the cases stored with an error")
+    s.add_argument("--shared", default=None, metavar="DIR",
+                   help="folder of the measured profiles (default ../shared/profiles beside the checkout)")
+    s.set_defaults(func=cmd_switch)
+    return p
+
+
+def _names(text):
+    return None if text is None else [t.strip() for t in text.split(",") if t.strip()]
+
+
+def cmd_switch(a):
+    from .bench import bench_switch
+    from .bench.report import table
+    s = bench_switch(a.out, strategies=_names(a.strategies), thresholds=a.thresholds,
+                     strategy_file=a.strategy_file, scenarios=_names(a.scenarios), quick=a.quick,
+                     workers=a.workers, scheduler=a.scheduler, resume=a.resume,
+                     overwrite=a.overwrite, retry_failed=a.retry_failed, shared=a.shared)
+    print(table(s["strategies"]))
+    print(f"{a.out}: {s['cases_total']} cases ({s['cases_computed_this_run']} computed in this run, "
+          f"{s['cases_failed']} failed) on {s['engine']} ({s['scheduler']}) in {s['wall_s']:.0f} s; "
+          "summary.json, pareto.png, errors_*.png")
+    return 0
