@@ -14,73 +14,38 @@ shape switch can remove it; the switch is calibrated on the error a model adds b
 t1 = 0.9 x the smallest measure at which Hertz + FASTSIM exceeds floor + 2 %, t2 = 0.9 x the
 smallest (above t1) at which KP does; blend half-widths 15 % of each. Cases whose reference did
 not converge are listed but not used.
-Run: python benchmarks/calibrate_switch.py   (about 2-4 minutes on 2 cores)
+The cases run on the benchmark engine (wrdyn.bench: a Dask LocalCluster, or --scheduler,
+--workers 0) and are kept in benchmarks/out/calibration.sqlite as they finish (--resume).
+Run: python benchmarks/calibrate_switch.py   (about 15 s on 2 cores, warm numba cache)
 """
+import argparse
 import csv
 import json
-import sys
 from pathlib import Path
 
 import numpy as np
-from tqdm import tqdm
 
-import wrdyn
-from wrdyn.contact.point import STEEL
+from wrdyn.bench import Engine, Store
+from wrdyn.bench.calibration import TOL, case_list, solve
 
 ROOT = Path(__file__).resolve().parents[1]
-TOL = 0.02
-MU = 0.5
-Q = 83.3e3
-SETUPS = {"S1002/UIC60": dict(wheel="S1002", rail="UIC60", back_to_back=1.360, nominal_radius=0.46),
-          "S1002CN/CN60": dict(wheel="S1002CN", rail="CN60", back_to_back=1.353,
-                               nominal_radius=0.43)}
+JOB = "calibration"
 
 
-def cases(quick=False):
-    dys = np.arange(-8, 11, 4 if quick else 1) * 1e-3
-    yaws = (0.0, 25e-3) if quick else (-25e-3, 0.0, 25e-3)
-    for name, kw in SETUPS.items():
-        ws = wrdyn.Wheelset(gauge=1.435, rail_inclination=1 / 40, **kw)
-        for dy in dys:
-            for yaw in yaws:
-                cg = ws.contact_geometry(dy, yaw)
-                cg.creepages(vx=83.3)
-                fn = wrdyn.contact.normal_forces(cg.right, Q, STEEL)
-                for k, (p, f) in enumerate(zip(cg.right, fn)):
-                    if f < 1.0:
-                        continue
-                    for scale in (1.0, 0.2):
-                        yield name, dy, yaw, k, p, f, tuple(scale * c for c in p.creepage), scale
-
-
-def run(quick=False):
-    rows = []
-    todo = list(cases(quick))
-    for name, dy, yaw, k, p, f, cr, scale in tqdm(todo, desc="calibration cases"):
-        kw = dict(normal_force=f, creepage=cr, mu=MU, material=STEEL)
-        coarse = wrdyn.solve_contact(p, model="exact", gap="asymmetric", **kw)
-        g = coarse.info["grid"]
-        ref = wrdyn.solve_contact(p, model="exact", gap="asymmetric", dx=g["dx"] / 1.75,
-                                  dy=g["dy"] / 1.75, **kw)
-        hf = wrdyn.solve_contact(p, model="hertz-fastsim", **kw)
-        kp = wrdyn.solve_contact(p, model="kp", gap="nonelliptic", **kw)
-        # the simplified theory's own error: FASTSIM against the exact solver on the point's
-        # elliptic gap (same A, B, load, creepages)
-        ell = wrdyn.solve_contact(p, model="exact", gap="elliptic", **kw)
-        ex = coarse
-        scale_f = MU * f
-
-        def err(r):
-            return max(abs(r.Fx - ref.Fx), abs(r.Fy - ref.Fy)) / scale_f
-
-        parts = kp.info["nonellipticity_parts"]
-        rows.append({"setup": name, "dy_mm": round(dy * 1e3, 3), "yaw_mrad": round(yaw * 1e3, 3),
-                     "point": k, "creep_scale": scale, "Fn_N": round(f, 1),
-                     "nonellipticity": kp.nonellipticity, **parts,
-                     "floor": max(abs(hf.Fx - ell.Fx), abs(hf.Fy - ell.Fy)) / scale_f,
-                     "err_hertz_fastsim": err(hf), "err_kp": err(kp), "err_exact_auto_grid": err(ex),
-                     "ref_Fx_N": ref.Fx, "ref_Fy_N": ref.Fy, "ref_status": ref.status})
-    return rows
+def run(quick=False, workers=None, scheduler=None, resume=False):
+    """Every case on the benchmark engine (Dask LocalCluster by default), kept in
+    benchmarks/out/calibration.sqlite as it finishes (resume: only the missing ones)."""
+    cases = case_list(quick)
+    tasks = {json.dumps(c): c for c in cases}
+    with Store(ROOT / "benchmarks" / "out" / "calibration.sqlite") as store:
+        if not resume:
+            store.clear(JOB)
+        with Engine(workers, scheduler) as eng:
+            eng.run(JOB, solve, tasks, store, desc="calibration cases")
+        done, errors = store.results(JOB), store.errors(JOB)
+    if errors:
+        raise SystemExit(f"{len(errors)} calibration cases failed: {next(iter(errors.values()))}")
+    return [done[k] for k in tasks]
 
 
 def usable(rows):
@@ -103,8 +68,14 @@ def choose(rows):
 
 
 def main():
-    quick = "--quick" in sys.argv
-    rows = run(quick)
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap.add_argument("--quick", action="store_true", help="4 mm steps, two yaws")
+    ap.add_argument("--workers", type=int, default=None, help="Dask workers (default one per core; 0 = here)")
+    ap.add_argument("--scheduler", default=None, help="a running Dask scheduler's address")
+    ap.add_argument("--resume", action="store_true", help="keep the cases already stored")
+    a = ap.parse_args()
+    quick = a.quick
+    rows = run(quick, a.workers, a.scheduler, a.resume)
     t1, w1, t2, w2 = choose(rows)
     out = ROOT / "models" / "switch"
     out.mkdir(parents=True, exist_ok=True)

@@ -49,6 +49,8 @@ def add_parser(sub):
                    help="with --resume: compute again the cases stored with an error")
     s.add_argument("--shared", default=None, metavar="DIR",
                    help="folder of the measured profiles (default ../shared/profiles beside the checkout)")
+    s.add_argument("--limit", type=int, default=None, metavar="N",
+                   help="only the first N cases of each bank scenario (a smoke test)")
     s.set_defaults(func=cmd_switch)
     return p
 
@@ -63,7 +65,8 @@ def cmd_switch(a):
     s = bench_switch(a.out, strategies=_names(a.strategies), thresholds=a.thresholds,
                      strategy_file=a.strategy_file, scenarios=_names(a.scenarios), quick=a.quick,
                      workers=a.workers, scheduler=a.scheduler, resume=a.resume,
-                     overwrite=a.overwrite, retry_failed=a.retry_failed, shared=a.shared)
+                     overwrite=a.overwrite, retry_failed=a.retry_failed, shared=a.shared,
+                     limit=a.limit)
     print(table(s["strategies"]))
     print(f"{a.out}: {s['cases_total']} cases ({s['cases_computed_this_run']} computed in this run, "
           f"{s['cases_failed']} failed) on {s['engine']} ({s['scheduler']}) in {s['wall_s']:.0f} s; "

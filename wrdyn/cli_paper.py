@@ -10,7 +10,13 @@ def add_parser(sub):
     p.add_argument("--out", required=True, help="output directory")
     p.add_argument("--reduced", action="store_true",
                    help="two shifts, fewer loads and creepages, coarse grid (a quick check)")
-    p.add_argument("--workers", type=int, default=2, help="processes (%(default)s; 0 = serial)")
+    p.add_argument("--workers", type=int, default=None,
+                   help="Dask LocalCluster worker processes (default one per core; 0 = in this process)")
+    p.add_argument("--scheduler", default=None, metavar="ADDRESS",
+                   help="run the cases on a running Dask scheduler (tcp://host:8786)")
+    p.add_argument("--resume", action="store_true",
+                   help="keep the cases finished in OUT/store.sqlite and compute only the rest "
+                        "(without it a rerun starts afresh)")
     p.add_argument("--dx-mm", type=float, default=None,
                    help="element size of the exact solver [mm] (default 0.2, the paper's; --reduced: sized from the patch)")
     p.set_defaults(func=cmd_paper)
@@ -20,7 +26,8 @@ def add_parser(sub):
 def cmd_paper(a):
     from .paper import paper
     dx = None if a.dx_mm is None else a.dx_mm * 1e-3
-    s, t = paper(a.out, reduced=a.reduced, workers=a.workers, dx=dx)
+    s, t = paper(a.out, reduced=a.reduced, workers=a.workers, dx=dx, resume=a.resume,
+                 scheduler=a.scheduler)
     held = sum(1 for c in s["conclusions"] if c["holds"])
     print(f"{a.out}: fig4..fig10.png, summary.json, report.md in {t:.0f} s; "
           f"{held} of {len(s['conclusions'])} claims hold")

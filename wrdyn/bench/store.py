@@ -35,7 +35,8 @@ class Store:
 
     def __init__(self, path):
         self.path = Path(path)
-        self.path.parent.mkdir(parents=True, exist_ok=True)
+        if str(path) != ":memory:":
+            self.path.parent.mkdir(parents=True, exist_ok=True)
         try:
             self._db = sqlite3.connect(self.path, timeout=30.0)
             self._db.executescript(SCHEMA)
@@ -80,6 +81,10 @@ class Store:
     def seconds(self, job):
         """{key: task wall time [s]} of the finished cases."""
         return dict(self._db.execute("SELECT key, seconds FROM results WHERE job = ?", (job,)))
+
+    def clear(self, job):
+        with self._db:
+            self._db.execute("DELETE FROM results WHERE job = ?", (job,))
 
     def forget_errors(self, job):
         with self._db:

@@ -11,7 +11,7 @@ import time
 from dataclasses import asdict
 from pathlib import Path
 
-from ..errors import WrdynError
+from ..errors import WrdynError, check_int
 from . import report
 from .engine import Engine
 from .scenarios import build
@@ -52,7 +52,7 @@ def _tasks(scenarios, strategies, stored):
 
 def bench_switch(out, strategies=None, thresholds=None, strategy_file=None, scenarios=None,
                  quick=False, workers=None, scheduler=None, resume=False, overwrite=False,
-                 retry_failed=False, shared=None, progress=True, echo=print):
+                 retry_failed=False, shared=None, limit=None, progress=True, echo=print):
     """Run the benchmark into directory ``out``; returns summary.json's content.
 
     strategies: built-in names (default all: hertz-fastsim, kp, exact, auto); thresholds:
@@ -62,7 +62,8 @@ def bench_switch(out, strategies=None, thresholds=None, strategy_file=None, scen
     in this process; scheduler: address of a running Dask scheduler; resume: keep the store
     and compute only what it lacks (overwrite: start a new store; neither with an existing
     store is an error, so that no finished work is lost by accident); retry_failed: compute
-    again the cases stored with an error."""
+    again the cases stored with an error; limit: the first N cases of each patch or point
+    scenario only (a smoke test of a configuration)."""
     out = Path(out)
     path = out / "store.sqlite"
     if path.exists() and not resume:
@@ -79,6 +80,11 @@ def bench_switch(out, strategies=None, thresholds=None, strategy_file=None, scen
         if sc is None:
             echo(f"skipped: {why}")
     scen = [sc for sc, _ in built if sc is not None]
+    if limit is not None:
+        limit = check_int("limit", limit, 1, 10**9)
+        for sc in scen:
+            if sc.kind != "run":
+                sc.cases = dict(list(sc.cases.items())[:limit])
     with Store(path) as store:
         if retry_failed:
             store.forget_errors(JOB)

@@ -1,18 +1,13 @@
 """``wrdyn paper``: rerun the seed paper's study, write figures, summary.json and report.md."""
 import json
-import os
 import time
-from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
 
 import numpy as np
-from tqdm import tqdm
-
 from . import cases as C
 
 
-def _init_worker():
-    os.environ.setdefault("NUMBA_NUM_THREADS", "1")
+JOB = "paper"
 
 
 def _solve(args):
@@ -20,24 +15,34 @@ def _solve(args):
     return C.solve_case(case, dx)
 
 
-def compute(reduced=False, workers=2, dx=None, progress=True):
-    """Solve every case (spread over `workers` processes; 0 or 1 = in this process)."""
+def _key(case, dx):
+    return json.dumps([case, dx], sort_keys=True, default=float)
+
+
+def compute(reduced=False, workers=None, dx=None, progress=True, store=None, scheduler=None):
+    """Solve every case on the benchmark engine (wrdyn.bench.Engine: a Dask LocalCluster with
+    ``workers`` processes, default one per core; 0 = in this process; ``scheduler`` a running
+    cluster). With a ``store`` (wrdyn.bench.Store) every finished case is kept there and only
+    the cases it lacks are computed. Returns the results in case order."""
+    from ..bench import Engine, Store
     todo = [(c, dx) for c in C.case_list(reduced)]
-    # the expensive cases first, so that the pool ends evenly
+    # the expensive cases first, so that the workers end evenly
     todo.sort(key=lambda a: a[0]["kind"] not in ("tangential", "curve_xi", "curve_phi"))
-    bar = tqdm(total=len(todo), desc="paper cases", disable=not progress)
-    out = []
-    if workers and workers > 1:
-        with ProcessPoolExecutor(workers, initializer=_init_worker) as pool:
-            for r in pool.map(_solve, todo, chunksize=1):
-                out.append(r)
-                bar.update(1)
-    else:
-        for a in todo:
-            out.append(_solve(a))
-            bar.update(1)
-    bar.close()
-    return out
+    tasks = {_key(*a): a for a in todo}
+    own = store is None
+    store = Store(":memory:") if own else store
+    try:
+        with Engine(workers, scheduler) as eng:
+            eng.run(JOB, _solve, tasks, store, progress, "paper cases")
+        done = store.results(JOB)
+        errors = store.errors(JOB)
+    finally:
+        if own:
+            store.close()
+    if errors:
+        key, msg = next(iter(errors.items()))
+        raise RuntimeError(f"{len(errors)} paper case(s) failed; first {key}: {msg}")
+    return [done[k] for k in tasks]
 
 
 def _normal_row(r):
@@ -73,19 +78,29 @@ def summary(results):
             "conclusions": conclusions(results)}
 
 
-def paper(out, reduced=False, workers=2, dx=None, progress=True):
+def paper(out, reduced=False, workers=None, dx=None, progress=True, resume=False,
+          overwrite=True, scheduler=None):
     """Run the study into directory `out`; returns (summary dict, run time [s]).
 
     dx [m]: element size of the exact solver; default the paper's 0.2 mm, and for the reduced
-    run the coarse grid sized from each patch (28 cells per side)."""
+    run the coarse grid sized from each patch (28 cells per side). Every finished case goes to
+    ``out/store.sqlite``; resume: compute only the cases it lacks (an interrupted run goes on);
+    otherwise its paper cases are discarded first (overwrite=False: refuse instead)."""
     if dx is None and not reduced:
         dx = C.PAPER_DX
+    from ..bench import Store
     from .figures import all_figures
     from .report import write_report
     t0 = time.perf_counter()
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
-    results = compute(reduced, workers, dx, progress)
+    with Store(out / "store.sqlite") as store:
+        if not resume and store.count(JOB):
+            if not overwrite:
+                from ..errors import WrdynError
+                raise WrdynError(f"{out / 'store.sqlite'} holds a previous run: resume it or overwrite it")
+            store.clear(JOB)
+        results = compute(reduced, workers, dx, progress, store, scheduler)
     s = summary(results)
     figs = all_figures(results, out)
     elapsed = time.perf_counter() - t0
