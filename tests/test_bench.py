@@ -194,3 +194,15 @@ def test_time_domain_scenario_in_process(tmp_path):
     assert ex["trajectory_deviation"] == 0.0
     assert 1e-3 < hf["trajectory_deviation"] < 0.5
     assert hf["wall_s_per_simulated_s"] < ex["wall_s_per_simulated_s"]
+
+
+def test_existing_scheduler(tmp_path):
+    """--scheduler: the cases go to a cluster that was running before the command."""
+    from dask.distributed import LocalCluster
+    with LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
+                      dashboard_address=None) as c:
+        s = bench_switch(tmp_path, strategies=["hertz-fastsim"], scenarios=["s1002-uic60"],
+                         quick=True, limit=3, scheduler=c.scheduler_address, **QUIET)
+        assert s["engine"] == "dask" and s["scheduler"] == c.scheduler_address
+        assert s["workers"] == 2 and s["cases_computed_this_run"] == 3
+        assert len(c.scheduler_info["workers"]) == 2            # still running: not ours to close

@@ -62,3 +62,20 @@ def test_conclusions_are_judged(run):
     judged = [c for c in cl if c["holds"] is not None]
     assert len(judged) >= 6                    # the reduced run still judges most claims
     assert any("%" in c["evidence"] for c in judged)
+
+
+def test_resume_keeps_the_finished_cases(run):
+    """The study's cases sit in OUT/store.sqlite; --resume computes none of them again and
+    gives the same numbers."""
+    import sqlite3
+    out, s = run
+    db = out / "store.sqlite"
+    with sqlite3.connect(db) as c:
+        before = c.execute("SELECT key, finished FROM results WHERE job = 'paper'").fetchall()
+    assert len(before) > 20
+    assert main(["paper", "--out", str(out), "--reduced", "--workers", "0", "--resume"]) == 0
+    with sqlite3.connect(db) as c:
+        after = c.execute("SELECT key, finished FROM results WHERE job = 'paper'").fetchall()
+    assert sorted(after) == sorted(before)
+    s2 = json.loads((out / "summary.json").read_text())
+    assert s2["normal"] == s["normal"] and s2["tangential"] == s["tangential"]

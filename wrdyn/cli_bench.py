@@ -1,5 +1,10 @@
 """``wrdyn bench switch``: switching strategies against the exact solver on Dask."""
 import argparse
+import textwrap
+
+
+def _paragraphs(*texts):
+    return "\n\n".join(textwrap.fill(t, 88) for t in texts)
 
 
 def add_parser(sub):
@@ -9,22 +14,23 @@ def add_parser(sub):
     s = bsub.add_parser(
         "switch", help="contact strategies over scenarios against the exact solver (Dask)",
         formatter_class=argparse.RawDescriptionHelpFormatter,
-        description="Runs contact strategies (single models, the switch 'auto' with its "
+        description=_paragraphs(
+                    "Runs contact strategies (single models, the switch 'auto' with its "
                     "calibrated or your thresholds, strategies from a TOML file) over scenarios "
                     "(the 3220-case Hertzian bank, wheel-rail position banks on S1002/UIC60, "
                     "S1002CN/CN60 and a measured worn pair, positions recorded from time "
                     "simulations, and whole simulations) and judges them against Kalker's exact "
-                    "theory.\n\n"
+                    "theory.",
                     "Units: force error in % of mu N (|dF| / (mu Fn), the vector difference of "
                     "Fx, Fy); area, pmax and USFD wear errors in % of the reference; cost in "
                     "microseconds per evaluation (median solve time on a worker); run "
                     "scenarios: lateral deviation in % of the exact run's amplitude, critical "
-                    "speed in m/s.\n\n"
+                    "speed in m/s.",
                     "Engine: a Dask LocalCluster with one worker per core (--workers N), a "
                     "running cluster (--scheduler tcp://host:8786 or $DASK_SCHEDULER_ADDRESS), or "
                     "this process (--workers 0). Every finished case goes to DIR/store.sqlite at "
                     "once; --resume computes only what is missing. Writes DIR/summary.json, "
-                    "DIR/pareto.png and DIR/errors_<scenario>.png and prints the table.")
+                    "DIR/pareto.png and DIR/errors_<scenario>.png and prints the table."))
     s.add_argument("--out", required=True, metavar="DIR", help="output directory (store, summary, figures)")
     s.add_argument("--quick", action="store_true",
                    help="reduced set (every 20th bank case, coarse position banks, 0.2 s run, no "
@@ -61,13 +67,16 @@ def _names(text):
 
 def cmd_switch(a):
     from .bench import bench_switch
-    from .bench.report import table
+    from .bench.report import run_table, table
     s = bench_switch(a.out, strategies=_names(a.strategies), thresholds=a.thresholds,
                      strategy_file=a.strategy_file, scenarios=_names(a.scenarios), quick=a.quick,
                      workers=a.workers, scheduler=a.scheduler, resume=a.resume,
                      overwrite=a.overwrite, retry_failed=a.retry_failed, shared=a.shared,
                      limit=a.limit)
     print(table(s["strategies"]))
+    runs = run_table(s["strategies"])
+    if runs:
+        print("\n" + runs)
     print(f"{a.out}: {s['cases_total']} cases ({s['cases_computed_this_run']} computed in this run, "
           f"{s['cases_failed']} failed) on {s['engine']} ({s['scheduler']}) in {s['wall_s']:.0f} s; "
           "summary.json, pareto.png, errors_*.png")

@@ -129,8 +129,28 @@ def table(stats):
     return "\n".join(lines)
 
 
-def pareto_png(stats, path):
-    """Error (p95, % of mu N) against mean cost per evaluation, per strategy and scenario."""
+def run_table(stats):
+    """Run scenarios: trajectory deviation, critical speed against the exact run's, cost."""
+    lines = []
+    for name, per in stats.items():
+        for sc, s in per.items():
+            if "trajectory_deviation" not in s:
+                continue
+            c, cr = s.get("critical_speed_m_s"), s.get("critical_speed_reference_m_s")
+            crit = "-" if c is None else f"{c:6.2f} vs {cr:6.2f} m/s ({100 * s['critical_speed_deviation']:+.1f} %)"
+            lines.append(f"{name:16s} {sc:17s} {100 * s['trajectory_deviation']:11.2f} "
+                         f"{s['wall_s_per_simulated_s']:10.2f}  {crit}")
+    if not lines:
+        return ""
+    return "\n".join([f"{'strategy':16s} {'run':17s} {'deviation%':>11s} {'wall s/s':>10s}  "
+                      "critical speed (exact run's)"] + lines)
+
+
+def pareto_png(stats, path, kinds=None):
+    """Error (p95, % of mu N) against mean cost per evaluation, per strategy and scenario
+    (hollow: run scenarios, kinds {scenario: kind}; the exact run, their reference, is left
+    out: its deviation is zero by definition)."""
+    kinds = kinds or {}
     from ..plots import _plt
     plt = _plt()
     fig, ax = plt.subplots(figsize=(7.5, 5))
@@ -140,8 +160,11 @@ def pareto_png(stats, path):
     for i, (name, per) in enumerate(stats.items()):
         for sc, s in per.items():
             j = scen.index(sc)
+            run = kinds.get(sc) == "run"
+            if run and s["max"] == 0.0:
+                continue
             ax.loglog(s["mean_cost_us"], max(s["p95"], 1e-3), markers[i % len(markers)],
-                      color=colors[j % len(colors)], ms=7, mfc="none" if "run" in sc else None)
+                      color=colors[j % len(colors)], ms=7, mfc="none" if run else None)
     for i, name in enumerate(stats):
         ax.plot([], [], markers[i % len(markers)], color="k", mfc="none", label=name)
     for j, sc in enumerate(scen):
@@ -159,7 +182,7 @@ def pareto_png(stats, path):
 
 def error_map_png(scenario, strategies, stored, path):
     """Per strategy, each case's force error [% of mu N] over the scenario's coordinates:
-    dy [mm] and yaw [mrad] for wheel-rail points (the worst case at each position), creepage
+    dy [mm] and yaw [mrad] for wheel-rail points (the worst case at a position drawn on top), creepage
     magnitude and shape a/b for the Hertzian bank."""
     from ..plots import _plt
     plt = _plt()
@@ -183,7 +206,8 @@ def error_map_png(scenario, strategies, stored, path):
     a = np.array(pts)
     keep = [i for i in range(len(strategies)) if np.isfinite(a[:, 2 + i]).any()]
     n = len(keep)
-    fig, axes = plt.subplots(1, n, figsize=(3.2 * n + 1, 3.4), squeeze=False, sharey=True)
+    fig, axes = plt.subplots(1, n, figsize=(3.0 * n + 1.2, 3.4), squeeze=False, sharey=True,
+                             layout="constrained")
     vmax = max(np.nanpercentile(a[:, 2:], 99), 2 * TOL)
     for ax, i in zip(axes[0], keep):
         order = np.argsort(a[:, 2 + i])

@@ -120,7 +120,7 @@ def bench_switch(out, strategies=None, thresholds=None, strategy_file=None, scen
                "strategies": stats}
     with open(out / "summary.json", "w") as fh:
         json.dump(summary, fh, indent=1, default=float)
-    report.pareto_png(stats, out / "pareto.png")
+    report.pareto_png(stats, out / "pareto.png", {s.name: s.kind for s in scen})
     for sc in scen:
         if sc.kind != "run":
             report.error_map_png(sc, strats, stored, out / f"errors_{sc.name}.png")

@@ -234,11 +234,16 @@ def kp_normal(gap, dx, dy, e_star, normal_force, penetration, eps, ws, reg, tmp,
         ln_prev = math.log(N)
         lt = lt_prev + (math.log(normal_force) - ln_prev) / 1.5
         status = NOT_CONVERGED
-        for _ in range(60):
+        # secant steps on ln N(ln t), safeguarded by the bracket of the root found so far:
+        # N is only piecewise smooth on a grid (columns enter the patch), and a secant
+        # alone can cycle across a kink (the Hertzian bank's a/b = 0.5 on 24 x 24 did)
+        lo, hi = -1e300, 1e300
+        for _ in range(100):
             delta = hmin + math.exp(lt)
             n_reg = patch(gap, dx, dy, delta, eps, ws, reg)
             N = region_loads(dx, dy, nx, delta, e_star, ws, reg, n_reg, ny)
             if not N > 0.0:
+                lo = max(lo, lt)
                 lt += 0.5
                 continue
             ln = math.log(N)
@@ -246,12 +251,22 @@ def kp_normal(gap, dx, dy, e_star, normal_force, penetration, eps, ws, reg, tmp,
             if abs(err) < 1e-12:
                 status = OK
                 break
+            if err > 0.0:
+                lo = max(lo, lt)
+            else:
+                hi = min(hi, lt)
             slope = (ln - ln_prev) / (lt - lt_prev) if lt != lt_prev else 1.5
             if not (slope > 0.2 and slope < 5.0):
                 slope = 1.5
             lt_prev = lt
             ln_prev = ln
             lt = lt + err / slope
+            if lo > -1e300 and hi < 1e300:
+                if hi - lo < 1e-13 * max(1.0, abs(lo)):
+                    status = OK        # the root sits on a kink narrower than the tolerance
+                    break
+                if not (lt > lo and lt < hi):
+                    lt = 0.5 * (lo + hi)
         scale = normal_force / N
         for k in range(n_reg):
             reg[R_C, k] *= scale
