@@ -10,7 +10,8 @@
   (wrdyn.dynamics.analysis.ramp_amplitude). Metric: its relative difference from the exact
   run's (``critical``).
 
-Each run's cost is its wall time per simulated second. A strategy is applied to the model
+Each run's cost is its wall time per simulated second, after an untimed 4 ms run of the same
+model in the worker (numba's cache load on the first call). A strategy is applied to the model
 with ``Model.with_contact(model, gap, dx, thresholds)``.
 """
 import time
@@ -18,8 +19,10 @@ from functools import lru_cache
 
 import numpy as np
 
+from ..dynamics.equations import W_MODEL
 from .strategies import Strategy
 
+_WARM = set()
 WHEELSET = dict(mass=1250.0, yaw_inertia=700.0, ky=1e6, kyaw=5e6, axle_load=160e3, mu=0.3)
 
 
@@ -46,6 +49,10 @@ def run_case(payload):
     case = payload["case"]
     m = model_for(Strategy(**payload["strategy"]))
     t_end = case["t_end"]
+    warm = (m.assembly.wheelsets[0][W_MODEL], m.dx, m.switch_thresholds)
+    if warm not in _WARM:
+        dyn.simulate(m, speed=30.0, t_end=4e-3)
+        _WARM.add(warm)
     t0 = time.perf_counter()
     if case["run"] == "tangent-run":
         irr = dyn.Irregularity.generate("erri-low", length=30.0 * t_end + 100.0, seed=1)
