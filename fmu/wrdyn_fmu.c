@@ -3,7 +3,8 @@
  *
  * One instance = its input, parameter and output vectors and one memory block (the kernel's
  * data and workspace, initialised from resources/wrdyn_image.bin). Outputs are recomputed
- * lazily when an input or parameter changed. Bad input -> fmi2Error with a logged message;
+ * lazily, on the first get or doStep after an input or parameter took a new value (setting
+ * the values it already has costs nothing). Bad input -> fmi2Error with a logged message;
  * no contact -> zero forces, status 2, fmi2OK.
  * wrdyn_config.h (generated at build time) defines N_IN, N_PAR, N_RPAR, N_OUT, N_ROUT, NMEM,
  * WRDYN_GUID, the start values and the value references.
@@ -264,17 +265,28 @@ fmi2Status fmi2GetString(fmi2Component c, const fmi2ValueReference vr[], size_t 
     return n ? (logmsg((Instance *)c, fmi2Error, "logStatusError", "no String variables"), fmi2Error) : fmi2OK;
 }
 
+/* change detection: a value that differs from the stored one (bitwise: a NaN replaced by a
+   NaN counts as changed, so that it is reported again) marks the outputs stale; setting the
+   same values again costs no kernel call */
+static void changed(Instance *s, double *slot, double v) {
+    if (memcmp(slot, &v, sizeof v) != 0 || v != v) {
+        *slot = v;
+        s->dirty = 1;
+    }
+}
+
 fmi2Status fmi2SetReal(fmi2Component c, const fmi2ValueReference vr[], size_t n, const fmi2Real v[]) {
     Instance *s = enter(c, S_INSTANTIATED | S_INIT | S_RUNNING, "fmi2SetReal");
     size_t k;
     if (!s || (n && (!vr || !v))) return fmi2Error;
     for (k = 0; k < n; k++) {
         fmi2ValueReference r = vr[k];
-        if (r < N_IN) s->inp[r] = v[k];
-        else if (r < N_IN + N_RPAR) s->par[r - N_IN] = v[k];
+        double *slot;
+        if (r < N_IN) slot = &s->inp[r];
+        else if (r < N_IN + N_RPAR) slot = &s->par[r - N_IN];
         else { logmsg(s, fmi2Error, "logStatusError", "Real value reference %u cannot be set", r); return fmi2Error; }
+        changed(s, slot, v[k]);
     }
-    s->dirty = 1;
     return fmi2OK;
 }
 
@@ -283,10 +295,9 @@ fmi2Status fmi2SetInteger(fmi2Component c, const fmi2ValueReference vr[], size_t
     size_t k;
     if (!s || (n && (!vr || !v))) return fmi2Error;
     for (k = 0; k < n; k++) {
-        if (vr[k] < N_PAR - N_RPAR) s->par[N_RPAR + vr[k]] = (double)v[k];
+        if (vr[k] < N_PAR - N_RPAR) changed(s, &s->par[N_RPAR + vr[k]], (double)v[k]);
         else { logmsg(s, fmi2Error, "logStatusError", "Integer value reference %u cannot be set", vr[k]); return fmi2Error; }
     }
-    s->dirty = 1;
     return fmi2OK;
 }
 
@@ -354,12 +365,63 @@ fmi2Status fmi2DeSerializeFMUstate(fmi2Component c, const fmi2Byte buf[], size_t
     return fmi2OK;
 }
 
-fmi2Status fmi2GetDirectionalDerivative(fmi2Component c, const fmi2ValueReference u[], size_t nu,
-                                        const fmi2ValueReference z[], size_t nz,
-                                        const fmi2Real dv[], fmi2Real dz[]) {
-    (void)u; (void)nu; (void)z; (void)nz; (void)dv; (void)dz;
-    logmsg((Instance *)c, fmi2Error, "logStatusError", "directional derivatives are not provided");
-    return fmi2Error;
+/* Directional derivatives of Real outputs (unknowns) along a direction of Real inputs (knowns):
+   central differences of the kernel, (f(u + eps dv) - f(u - eps dv)) / (2 eps) with
+   eps = 1 / max_k(|dv_k| / FD_STEP_k) (wrdyn.fmu.variables.FD_STEP), on the instance's own
+   memory block; its inputs and outputs are left as they were. */
+fmi2Status fmi2GetDirectionalDerivative(fmi2Component c, const fmi2ValueReference vUnknown[],
+                                        size_t nUnknown, const fmi2ValueReference vKnown[],
+                                        size_t nKnown, const fmi2Real dvKnown[],
+                                        fmi2Real dvUnknown[]) {
+    Instance *s = enter(c, S_INIT | S_RUNNING, "fmi2GetDirectionalDerivative");
+    double base[N_IN], xp[N_OUT], xm[N_OUT], scale = 0.0, eps;
+    long long s1, s2;
+    size_t k;
+    fmi2Status st;
+    if (!s || (nKnown && (!vKnown || !dvKnown)) || (nUnknown && (!vUnknown || !dvUnknown)))
+        return fmi2Error;
+    for (k = 0; k < nKnown; k++) {
+        if (vKnown[k] >= N_IN) {
+            logmsg(s, fmi2Error, "logStatusError", "directional derivative: value reference %u "
+                   "is not a Real input", vKnown[k]);
+            return fmi2Error;
+        }
+        if (!isfinite(dvKnown[k])) {
+            logmsg(s, fmi2Error, "logStatusError", "directional derivative: seed %g of %s is not "
+                   "finite", dvKnown[k], IN_NAMES[vKnown[k]]);
+            return fmi2Error;
+        }
+        if (fabs(dvKnown[k]) / FD_STEP[vKnown[k]] > scale) scale = fabs(dvKnown[k]) / FD_STEP[vKnown[k]];
+    }
+    for (k = 0; k < nUnknown; k++)
+        if (vUnknown[k] < N_IN + N_RPAR || vUnknown[k] >= N_IN + N_RPAR + N_ROUT) {
+            logmsg(s, fmi2Error, "logStatusError", "directional derivative: value reference %u "
+                   "is not a Real output", vUnknown[k]);
+            return fmi2Error;
+        }
+    st = compute(s);
+    if (st != fmi2OK) return st;
+    if (scale == 0.0) {
+        for (k = 0; k < nUnknown; k++) dvUnknown[k] = 0.0;
+        return fmi2OK;
+    }
+    eps = 1.0 / scale;
+    memcpy(base, s->inp, sizeof base);
+    for (k = 0; k < nKnown; k++) s->inp[vKnown[k]] = base[vKnown[k]] + eps * dvKnown[k];
+    s1 = wrdyn_step(s->inp, s->par, xp, s->mem);
+    for (k = 0; k < nKnown; k++) s->inp[vKnown[k]] = base[vKnown[k]] - eps * dvKnown[k];
+    s2 = wrdyn_step(s->inp, s->par, xm, s->mem);
+    memcpy(s->inp, base, sizeof base);
+    if (s1 == 3 || s2 == 3) {
+        logmsg(s, fmi2Error, "logStatusError", "directional derivative: the perturbed inputs "
+               "(eps = %g) leave the valid range", eps);
+        return fmi2Error;
+    }
+    for (k = 0; k < nUnknown; k++) {
+        size_t o = vUnknown[k] - N_IN - N_RPAR;
+        dvUnknown[k] = (xp[o] - xm[o]) / (2.0 * eps);
+    }
+    return fmi2OK;
 }
 
 /* Co-Simulation */

@@ -289,3 +289,93 @@ def test_call_order_outside_the_state_machine(fmu):
     assert s.getInteger([vr["status"]])[0] == 0
     s.terminate()
     s.freeInstance()
+
+
+def test_table_geometry_against_online():
+    """The FMU's geometry table (parameter geometry 1, the default) against the online solve:
+    forces within 1 % of the wheel load at table nodes and between them; outside the table
+    (|yaw| > 30 mrad) the online solve takes over."""
+    for y, yaw in ((0.0, 0.0), (0.0031, 0.0013), (0.0064, -0.0042), (-0.0052, 0.0087),
+                   (0.0101, 0.0)):
+        a = evaluate({"ws.y": y, "ws.yaw": yaw, "ws.vx": 30.0}, {"model": 1, "geometry": 1})
+        b = evaluate({"ws.y": y, "ws.yaw": yaw, "ws.vx": 30.0}, {"model": 1, "geometry": 0})
+        for k in ("left.Fx", "left.Fy", "right.Fx", "right.Fy", "right.Fz"):
+            assert abs(a[k] - b[k]) < 0.01 * 83.3e3, (y, yaw, k, a[k], b[k])
+    a = evaluate({"ws.y": 0.002, "ws.yaw": 0.05}, {"model": 1, "geometry": 1})
+    b = evaluate({"ws.y": 0.002, "ws.yaw": 0.05}, {"model": 1, "geometry": 0})
+    assert a["right.Fy"] == b["right.Fy"]
+
+
+def test_directional_derivatives(fmu):
+    """fmi2GetDirectionalDerivative against central differences of the FMU's own outputs at
+    four times the step (within 2 % of each column's largest entry), against
+    evaluate(jacobian=True), and linear in the seed."""
+    s, vr = _slave(fmu)
+    ins = list(V.JACOBIAN_INPUTS)
+    outs = [vr[n] for n in REAL_OUT]
+    x0 = {"ws.y": 0.003, "ws.yaw": 0.002, "ws.vx": 30.0, "ws.vy": 0.01}
+    s.setInteger([vr["model"]], [1])
+    s.setReal([vr[k] for k in x0], list(x0.values()))
+    s.doStep(0.0, 1e-3)
+    twin = evaluate(x0, {"model": 1}, jacobian=True)["jacobian"]
+    cols = {}
+    for name in ins:
+        d = np.array(s.getDirectionalDerivative(outs, [vr[name]], [1.0]))
+        cols[name] = d
+        h = 4 * V.FD_STEP[name]
+        base = dict(x0)
+        x = base.get(name, dict((n, v) for n, _, _, v in V.INPUTS)[name])
+        fd = []
+        for sgn in (1, -1):
+            s.setReal([vr[name]], [x + sgn * h])
+            fd.append(np.array(s.getReal(outs)))
+        s.setReal([vr[name]], [x])
+        fd = (fd[0] - fd[1]) / (2 * h)
+        scale = np.max(np.abs(fd))
+        assert scale > 0, name
+        np.testing.assert_allclose(d, fd, rtol=0, atol=0.02 * scale, err_msg=name)
+        np.testing.assert_allclose(d, [twin[o][name] for o in REAL_OUT], rtol=1e-9,
+                                   atol=1e-9 * scale, err_msg=name)
+    # physics: dFy/dvy of the right wheel ~ -f22 / V (Kalker's creep coefficient, ~1e7 N)
+    f = cols["ws.vy"][REAL_OUT.index("right.Fy")] * -30.0
+    assert 5e6 < f < 2e7
+    # a seed along two inputs is the combination of the columns
+    both = np.array(s.getDirectionalDerivative(outs, [vr["ws.y"], vr["ws.yaw"]], [1.0, 0.5]))
+    comb = cols["ws.y"] + 0.5 * cols["ws.yaw"]
+    np.testing.assert_allclose(both, comb, rtol=0, atol=0.02 * np.max(np.abs(comb)))
+    # the instance's own outputs are untouched
+    assert s.getReal([vr["right.Fy"]])[0] == pytest.approx(
+        evaluate(x0, {"model": 1})["right.Fy"], rel=1e-12)
+    with pytest.raises(FMICallException):
+        s.getDirectionalDerivative(outs, [vr["mu"]], [1.0])       # a parameter: not a known
+    s.terminate()
+    s.freeInstance()
+
+
+def test_identical_inputs_cost_no_kernel_call(fmu, capfd):
+    """Change detection: in a derailed position each kernel call logs its status 5; setting
+    the same inputs again and stepping logs nothing new, a new value does."""
+    s, vr = _slave(fmu)
+    s.setDebugLogging(True, [])
+    capfd.readouterr()
+    for k in range(5):
+        s.setReal([vr["ws.y"], vr["ws.yaw"]], [0.07, 0.0])
+        s.doStep(k * 1e-3, 1e-3)
+        s.getReal([vr["right.Fy"]])
+    log = capfd.readouterr()
+    assert (log.out + log.err).count("kernel status 5") == 1
+    s.setReal([vr["ws.y"]], [0.0701])
+    s.doStep(5e-3, 1e-3)
+    log = capfd.readouterr()
+    assert (log.out + log.err).count("kernel status 5") == 1
+    s.terminate()
+    s.freeInstance()
+
+
+def test_c_host_1e6_steps_keep_their_memory(fmu, tmp_path):
+    """A million doSteps (inputs changed every 10th: 1e5 kernel calls) in the plain C host:
+    resident memory at the end equals that after the first step within 512 kB."""
+    so, res, guid = unpacked(fmu)
+    exe = compile_c_host(tmp_path / "c_host")
+    rows, ns, (rss0, rss1) = run_c_host(exe, so, res, guid, 1_000_000, 1, 10, rss=True)
+    assert rss0 > 0 and abs(rss1 - rss0) < 512, (rss0, rss1)

@@ -1,16 +1,20 @@
 /* A plain C FMI 2.0 Co-Simulation host: dlopen the wrdyn binary, step it, print results.
  * Proves the binary needs no Python. Used by tests/test_fmu.py and benchmarks/bench_fmu.py.
  *
- *   c_host SO RESOURCES_URI GUID NSTEPS MODEL CHANGE_EVERY
+ *   c_host SO RESOURCES_URI GUID NSTEPS MODEL CHANGE_EVERY [GEOMETRY]
  *
  * Every CHANGE_EVERY steps ws.y moves to the next of 101 positions in [-4, 4] mm (ws.yaw =
- * ws.y / 2); prints "P k y Fx Fy status" for the first 8 positions and "T ns_per_step".
- * Value references come in as -D macros (VR_Y, VR_YAW, VR_FX, VR_FY, VR_STATUS, VR_MODEL).
+ * ws.y / 2); prints "P k y Fx Fy status" for the first 8 positions, "T ns_per_step" and
+ * "R rss_kB_after_first_step rss_kB_at_end" (VmRSS, Linux). GEOMETRY (0 online, 1 table) sets
+ * the geometry parameter; without it the FMU's default holds.
+ * Value references come in as -D macros (VR_Y, VR_YAW, VR_FX, VR_FY, VR_STATUS, VR_MODEL,
+ * VR_GEOMETRY).
  */
 #include <dlfcn.h>
 #include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
+#include <string.h>
 #include <time.h>
 
 #include "fmi2Functions.h"
@@ -26,6 +30,17 @@ static void logger(fmi2ComponentEnvironment env, fmi2String name, fmi2Status st,
     va_end(ap);
 }
 
+static long rss_kb(void) {
+    char line[256];
+    long kb = -1;
+    FILE *f = fopen("/proc/self/status", "r");
+    if (!f) return -1;
+    while (fgets(line, sizeof line, f))
+        if (strncmp(line, "VmRSS:", 6) == 0) { kb = atol(line + 6); break; }
+    fclose(f);
+    return kb;
+}
+
 #define LOAD(name) fmi2##name##TYPE *name = (fmi2##name##TYPE *)dlsym(h, "fmi2" #name); \
     if (!name) { fprintf(stderr, "missing fmi2" #name "\n"); return 2; }
 
@@ -34,10 +49,11 @@ int main(int argc, char **argv) {
     fmi2CallbackFunctions cb = {logger, calloc, free, NULL, NULL};
     fmi2Component c;
     long n, k, every;
-    int model, printed = 0;
+    int model, geometry = -1, printed = 0;
+    long rss0 = -1;
     struct timespec t0, t1;
     fmi2ValueReference vin[2] = {VR_Y, VR_YAW}, vout[2] = {VR_FX, VR_FY}, vst = VR_STATUS,
-                       vmodel = VR_MODEL;
+                       vmodel = VR_MODEL, vgeo = VR_GEOMETRY;
     if (argc < 7) { fprintf(stderr, "usage: c_host SO RESOURCES GUID NSTEPS MODEL EVERY\n"); return 2; }
     h = dlopen(argv[1], RTLD_NOW | RTLD_LOCAL);
     if (!h) { fprintf(stderr, "dlopen: %s\n", dlerror()); return 2; }
@@ -48,11 +64,13 @@ int main(int argc, char **argv) {
         n = atol(argv[4]);
         model = atoi(argv[5]);
         every = atol(argv[6]);
+        if (argc > 7) geometry = atoi(argv[7]);
         c = Instantiate("host", fmi2CoSimulation, argv[3], argv[2], &cb, fmi2False, fmi2False);
         if (!c) { fprintf(stderr, "instantiate failed\n"); return 3; }
         SetupExperiment(c, fmi2False, 0.0, 0.0, fmi2False, 0.0);
         EnterInitializationMode(c);
         SetInteger(c, &vmodel, 1, &model);
+        if (geometry >= 0) SetInteger(c, &vgeo, 1, &geometry);
         ExitInitializationMode(c);
         clock_gettime(CLOCK_MONOTONIC, &t0);
         for (k = 0; k < n; k++) {
@@ -68,6 +86,7 @@ int main(int argc, char **argv) {
             s = DoStep(c, k * 1e-3, 1e-3, fmi2True);
             if (s != fmi2OK) { fprintf(stderr, "doStep %d at step %ld\n", s, k); return 4; }
             GetReal(c, vout, 2, y);
+            if (k == 0) rss0 = rss_kb();
             if (k % every == 0 && printed < 8) {
                 GetInteger(c, &vst, 1, &st);
                 printf("P %ld %.17g %.17g %.17g %d\n", k, -4e-3 + 8e-5 * (double)((k / every) % 101),
@@ -77,6 +96,7 @@ int main(int argc, char **argv) {
         }
         clock_gettime(CLOCK_MONOTONIC, &t1);
         printf("T %.3f\n", ((t1.tv_sec - t0.tv_sec) * 1e9 + (t1.tv_nsec - t0.tv_nsec)) / (double)n);
+        printf("R %ld %ld\n", rss0, rss_kb());
         Terminate(c);
         FreeInstance(c);
     }

@@ -30,9 +30,9 @@ def wheelset_from(options):
 
 @lru_cache(maxsize=4)
 def _model(key):
-    from .layout import block_step_function, data, image, workspace
+    from .layout import block_step_function, data, image, table_data, workspace
     ws = wheelset_from(dict(key))
-    block, specs, template = image((data(ws), workspace()))
+    block, specs, template = image((data(ws), workspace(), table_data(ws)))
     return block, specs, template, block_step_function(specs, template)
 
 
@@ -47,12 +47,16 @@ def default_vectors():
     return inp, par
 
 
-def evaluate(inputs=None, parameters=None, **build_options):
+def evaluate(inputs=None, parameters=None, jacobian=False, **build_options):
     """Run the FMU's kernel in-process: inputs and parameters by FMU name (defaults as in the
     model description); returns every output by name (SI; Integer outputs as int) and
     ``status_text``. A value that is not a finite number within its range
     (:data:`variables.LIMITS`) raises WrdynError naming it: where the FMU answers fmi2Error.
-    The kernel's own status 3 remains for combinations (loads of 0 in normal_mode 0)."""
+    The kernel's own status 3 remains for combinations (loads of 0 in normal_mode 0).
+
+    jacobian: also ``res["jacobian"][output][input]``, the derivative of every Real output by
+    ws.y, ws.yaw, ws.vy, ws.vyaw, load.left and load.right (SI), by the central differences of
+    the FMU's fmi2GetDirectionalDerivative (steps :data:`variables.FD_STEP`)."""
     inp, par = default_vectors()
     names_in = [v[0] for v in V.INPUTS]
     names_par = [v[0] for v in V.REAL_PARAMETERS] + [v[0] for v in V.INTEGER_PARAMETERS]
@@ -77,4 +81,26 @@ def evaluate(inputs=None, parameters=None, **build_options):
     for j, (name, _) in enumerate(V.INTEGER_OUTPUTS):
         res[name] = int(out[n + j])
     res["status_text"] = STATUS_TEXT.get(int(st), str(st))
+    if jacobian:
+        res["jacobian"] = _jacobian(step, inp, par, mem, names_in)
     return res
+
+
+def _jacobian(step, inp, par, mem, names_in):
+    """{output: {input: d output / d input}} by central differences (as the FMU's)."""
+    jac = {name: {} for name, _, _ in V.OUTPUTS}
+    out_p, out_m = np.zeros(V.N_OUT), np.zeros(V.N_OUT)
+    for name in V.JACOBIAN_INPUTS:
+        k = names_in.index(name)
+        h = V.FD_STEP[name]
+        x = inp[k]
+        inp[k] = x + h
+        s1 = step(inp, par, out_p, mem)
+        inp[k] = x - h
+        s2 = step(inp, par, out_m, mem)
+        inp[k] = x
+        if s1 == 3 or s2 == 3:
+            raise WrdynError(f"the Jacobian's perturbed {name} (+-{h:g}) leaves the valid range")
+        for i, (out_name, _, _) in enumerate(V.OUTPUTS):
+            jac[out_name][name] = float((out_p[i] - out_m[i]) / (2.0 * h))
+    return jac

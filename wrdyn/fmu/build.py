@@ -105,6 +105,7 @@ def config_header(guid, nmem):
         _c_array("IN_HI", "double", [repr(v) for v in in_hi]),
         _c_array("PAR_LO", "double", [repr(v) for v in par_lo]),
         _c_array("PAR_HI", "double", [repr(v) for v in par_hi]),
+        _c_array("FD_STEP", "double", [repr(V.FD_STEP[n]) for n, *_ in V.INPUTS]),
         f"static const char *IN_NAMES[] = {{{names}}};",
         f"static const char *PAR_NAMES[] = {{{par_names}}};", ""])
 
@@ -152,10 +153,11 @@ def model_description(guid, build_info):
   description="{desc}" generationTool="wrdyn" variableNamingConvention="structured"
   numberOfEventIndicators="0">
   <ModelExchange modelIdentifier="{MODEL_ID}" canGetAndSetFMUstate="true"
-    canSerializeFMUstate="true" canNotUseMemoryManagementFunctions="true"/>
+    canSerializeFMUstate="true" canNotUseMemoryManagementFunctions="true"
+    providesDirectionalDerivative="true"/>
   <CoSimulation modelIdentifier="{MODEL_ID}" canHandleVariableCommunicationStepSize="true"
     canGetAndSetFMUstate="true" canSerializeFMUstate="true"
-    canNotUseMemoryManagementFunctions="true"/>
+    canNotUseMemoryManagementFunctions="true" providesDirectionalDerivative="true"/>
   <UnitDefinitions>
 {units_xml}
   </UnitDefinitions>

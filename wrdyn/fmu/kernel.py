@@ -1,8 +1,10 @@
 """njit kernel of one FMU evaluation: wheelset pose and velocities in, forces per wheel out.
 
-``fmu_step(inp, par, out, D, W)``: inp[N_IN], par[N_PAR], out[N_OUT] as in
+``fmu_step(inp, par, out, D, W, T)``: inp[N_IN], par[N_PAR], out[N_OUT] as in
 :mod:`wrdyn.fmu.variables`; D the data baked at build time (profiles' splines, Kalker's table,
-constants), W the workspace (:func:`wrdyn.fmu.layout.workspace`). No allocation, no raising:
+constants), W the workspace (:func:`wrdyn.fmu.layout.workspace`), T the contact geometry
+table over dy x yaw and its scratch (:func:`wrdyn.fmu.layout.table_data`; parameter
+``geometry`` 1 uses it in normal_mode 0, online outside its range). No allocation, no raising:
 bad input returns BAD_INPUT (the wrapper answers fmi2Error), no contact is a result.
 """
 import math
@@ -10,6 +12,7 @@ import math
 from ..kernels import kernel
 from ..kernels.status import BAD_INPUT, NO_CONTACT, OK
 from ..geometry.kernels import contact_points, solve_roll
+from ..geometry.table_kernels import table_geometry
 from ..contact.wheel_kernels import WH_SIZE
 from ..contact.wheelset_kernels import wheel_outputs
 from .variables import INPUTS, OUTPUTS, REAL_PARAMETERS, limit_vectors
@@ -37,10 +40,11 @@ def _bad(inp, par):
 
 
 @kernel
-def fmu_step(inp, par, out, D, W):
+def fmu_step(inp, par, out, D, W, T):
     """One evaluation; returns the worst status of the two wheels (0 ok)."""
     wbp, wc, rbp, rc, tab_g, tab_v, cst = D
     geo, pts, creep, fn, pout, wout, r2, pose, mat, dxy, thr, resn, ws, grids, grids2 = W
+    tspec, thead, tpts, pts2, npts, tgeo = T
     for k in range(out.shape[0]):
         out[k] = 0.0
     nos = N_RO + 2
@@ -54,6 +58,7 @@ def fmu_step(inp, par, out, D, W):
     model = int(par[N_RP])
     kind = int(par[N_RP + 1])
     mode = int(par[N_RP + 2])
+    use_table = int(par[N_RP + 3]) == 1
     if (vx <= 0.0 or mu <= 0.0 or E <= 0.0 or nu < 0.0 or nu >= 0.5 or dx < 0.0
             or abs(yaw) > 0.2 or model < 0 or model > 3 or kind < 0 or kind > 2
             or mode < 0 or mode > 1 or (mode == 0 and (q_left <= 0.0 or q_right <= 0.0))):
@@ -70,7 +75,12 @@ def fmu_step(inp, par, out, D, W):
     dxy[0] = dx
     dxy[1] = dx
     prof = (wbp, wc, rbp, rc, r0, eta0)
-    if mode == 0:
+    tabled = mode == 0 and use_table and table_geometry(tspec, thead, tpts, dy, yaw, pts2, npts,
+                                                         tgeo)
+    if tabled:
+        roll = tgeo[0]
+        zc = tgeo[1]
+    elif mode == 0:
         st = solve_roll(dy, yaw, wbp, wc, rbp, rc, r0, eta0, geo, r2)
         if st != OK:
             out[nos] = BAD_INPUT if st != NO_CONTACT else NO_CONTACT
@@ -83,8 +93,14 @@ def fmu_step(inp, par, out, D, W):
     worst = OK
     for side in range(2):
         sgn = -1.0 if side == 0 else 1.0
-        n = contact_points(sgn * dy, sgn * yaw, sgn * roll, zc, wbp, wc, rbp, rc, r0, eta0,
-                           cst[C_MAXGAP], geo, pts)
+        if tabled:
+            n = npts[side]
+            for i in range(n):
+                for f in range(pts.shape[1]):
+                    pts[i, f] = pts2[side, i, f]
+        else:
+            n = contact_points(sgn * dy, sgn * yaw, sgn * roll, zc, wbp, wc, rbp, rc, r0, eta0,
+                               cst[C_MAXGAP], geo, pts)
         q = q_left if side == 0 else q_right
         st = wheel_outputs(side, pts, n, dy, yaw, roll, zc, vx, vy, vz, vroll, vyaw, omega, q,
                            mode == 0, model, kind, mu, prof, mat, thr, dxy, resn, tab_g, tab_v,

@@ -48,6 +48,16 @@ def workspace(grid_max=FMU_GRID_MAX, warm_slots=0):
             np.zeros((pk.NGRID, n)))
 
 
+def table_data(wheelset):
+    """T: the contact geometry table over dy x yaw (wrdyn.geometry.table, cached on disk) and
+    its interpolation scratch (points of both sides, their counts, roll / height)."""
+    from ..geometry.table import geometry_table
+    t = geometry_table(wheelset)
+    return (np.ascontiguousarray(t.spec), np.ascontiguousarray(t.head),
+            np.ascontiguousarray(t.pts), np.zeros((2, wk.MAX_POINTS, gkern.PT_SIZE)),
+            np.zeros(2, dtype=np.int64), np.zeros(6))
+
+
 def _flatten(tree, leaves):
     if isinstance(tree, tuple):
         return tuple(_flatten(t, leaves) for t in tree)
@@ -84,8 +94,7 @@ def _source(specs, template):
         if isinstance(t, tuple):
             return "(" + "".join(expr(x) + ", " for x in t) + ")"
         return f"a{t}"
-    d, w = template
-    lines.append(f"    return fmu_step(inp, par, out, {expr(d)}, {expr(w)})")
+    lines.append("    return fmu_step(inp, par, out, " + ", ".join(expr(t) for t in template) + ")")
     return "\n".join(lines) + "\n"
 
 

@@ -30,6 +30,9 @@ INTEGER_PARAMETERS = [
     ("model", "contact model: 0 auto, 1 hertz-fastsim, 2 kp, 3 exact", 0),
     ("gap", "gap of KP / exact: 0 elliptic, 1 nonelliptic, 2 asymmetric", 2),
     ("normal_mode", "0: prescribed wheel loads, 1: normal force from penetration (ws.z, ws.roll)", 0),
+    ("geometry", "contact geometry in normal_mode 0: 1 the dy x yaw table baked into resources/ at "
+                 "build time (dy +-12 mm, yaw +-30 mrad; solved online outside it), 0 solved "
+                 "online every step", 1),
 ]
 
 WHEEL_REAL = [("Fx", "N"), ("Fy", "N"), ("Fz", "N"), ("Mx", "N.m"), ("My", "N.m"), ("Mz", "N.m"),
@@ -58,8 +61,19 @@ LIMITS = {
     "ws.vroll": (-1e4, 1e4), "ws.omega": (-1e4, 1e4), "load.left": (0.0, 1e8),
     "load.right": (0.0, 1e8),
     "mu": (1e-6, 10.0), "E": (1e6, 1e13), "nu": (0.0, 0.4999), "dx": (0.0, 0.05),
-    "model": (0, 3), "gap": (0, 2), "normal_mode": (0, 1),
+    "model": (0, 3), "gap": (0, 2), "normal_mode": (0, 1), "geometry": (0, 1),
 }
+
+# Central-difference steps of the directional derivatives (fmi2GetDirectionalDerivative and
+# evaluate(jacobian=True)): small against the inputs' working ranges, large against the
+# solvers' tolerances (the exact solver converges to about 1e-9 of mu N), and, for ws.y and
+# ws.yaw, well inside one cell of the geometry table (0.05 mm x 5 mrad: bilinear there). A
+# direction dv moves the inputs by eps dv with eps = 1 / max_k(|dv_k| / step_k).
+FD_STEP = {"ws.y": 1e-5, "ws.yaw": 1e-5, "ws.z": 1e-7, "ws.roll": 1e-5, "ws.vx": 1e-3,
+           "ws.vy": 1e-4, "ws.vyaw": 1e-4, "ws.vz": 1e-4, "ws.vroll": 1e-4, "ws.omega": 1e-3,
+           "load.left": 10.0, "load.right": 10.0}
+#: the inputs whose Jacobian evaluate(jacobian=True) returns
+JACOBIAN_INPUTS = ("ws.y", "ws.yaw", "ws.vy", "ws.vyaw", "load.left", "load.right")
 
 N_IN = len(INPUTS)
 N_PAR = len(REAL_PARAMETERS) + len(INTEGER_PARAMETERS)
