@@ -36,3 +36,15 @@ def uic_wheelset():
     import wrdyn
     return wrdyn.Wheelset("S1002", "UIC60", gauge=1.435, back_to_back=1.360, nominal_radius=0.46,
                           rail_inclination=1 / 40)
+
+
+@pytest.fixture(scope="session")
+def contact_fmu(tmp_path_factory):
+    """The contact FMU of the default build: (path, build facts, its folder); built once."""
+    import shutil
+    if shutil.which("gcc") is None:
+        pytest.skip("gcc is needed to link the FMU")
+    from wrdyn.fmu.build import build
+    d = tmp_path_factory.mktemp("fmu")
+    path, facts = build(d)
+    return path, facts, d

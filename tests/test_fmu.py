@@ -27,12 +27,8 @@ CASES = [({"ws.y": 0.003}, {"model": 0}),
 
 
 @pytest.fixture(scope="module")
-def fmu(tmp_path_factory):
-    if shutil.which("gcc") is None:
-        pytest.skip("gcc is needed to link the FMU")
-    d = tmp_path_factory.mktemp("fmu")
-    path, facts = build(d)
-    return path, facts, d
+def fmu(contact_fmu):
+    return contact_fmu
 
 
 def unpacked(fmu):

@@ -17,7 +17,7 @@ its centre, Fn, the main point's creepages and position). Two contact kinds:
 """
 from ..kernels import kernel
 from ..kernels.status import NO_CONTACT, OK
-from ..geometry.kernels import contact_points, solve_roll
+from ..geometry.kernels import ROLL_FD_DY as FD_DY, contact_points, solve_roll
 from ..geometry.table_kernels import table_geometry
 from ..contact.wheelset_kernels import WHEEL_OUT, wheel_outputs
 from ..contact.wheel_kernels import WH_QN
@@ -31,7 +31,6 @@ PER_WHEEL = WHEEL_OUT + 4
 #: wheel's main point on the wheel profile (lateral position, field side positive)
 R_Z, R_ROLL, R_DY, R_YAW, R_SL, R_SR = range(2 * PER_WHEEL, 2 * PER_WHEEL + 6)
 PER_WHEELSET = 2 * PER_WHEEL + 6
-FD_DY = 1e-6       # m, step of the online roll derivative
 
 
 @kernel

@@ -11,17 +11,19 @@ import math
 
 from ..kernels import kernel
 from ..kernels.status import BAD_INPUT, NO_CONTACT, OK
-from ..geometry.kernels import contact_points, solve_roll
+from ..geometry.kernels import ROLL_FD_DY as FD_DY, contact_points, solve_roll
 from ..geometry.table_kernels import table_geometry
 from ..contact.wheel_kernels import WH_SIZE
 from ..contact.wheelset_kernels import wheel_outputs
-from .variables import INPUTS, OUTPUTS, REAL_PARAMETERS, limit_vectors
+from .variables import INPUTS, OUTPUTS, REAL_PARAMETERS, WHEEL_REAL, limit_vectors
+
 
 N_IN = len(INPUTS)
 N_RP = len(REAL_PARAMETERS)
 N_RO = len(OUTPUTS)
 C_R0, C_ETA0, C_MAXGAP, C_ZC0, C_BETA, C_SY, C_SZ, C_TIP = range(8)
-PER_WHEEL = N_RO // 2
+PER_WHEEL = len(WHEEL_REAL)         # wheel outputs per side; geo.* (4) after both sides
+O_GEO = 2 * PER_WHEEL
 
 
 IN_LO, IN_HI, PAR_LO, PAR_HI = (tuple(v) for v in limit_vectors())
@@ -80,6 +82,9 @@ def fmu_step(inp, par, out, D, W, T):
     if tabled:
         roll = tgeo[0]
         zc = tgeo[1]
+        # the constraint's roll and height rates (the dynamics' wheelset on its constraint)
+        vroll += tgeo[2] * vy + tgeo[3] * vyaw
+        vz += tgeo[4] * vy + tgeo[5] * vyaw
     elif mode == 0:
         st = solve_roll(dy, yaw, wbp, wc, rbp, rc, r0, eta0, geo, r2)
         if st != OK:
@@ -87,9 +92,17 @@ def fmu_step(inp, par, out, D, W, T):
             return out[nos]
         roll = r2[0]
         zc = r2[1]
+        # their rates by a forward difference in dy (as the dynamics' online geometry)
+        if solve_roll(dy + FD_DY, yaw, wbp, wc, rbp, rc, r0, eta0, geo, r2) == OK:
+            vroll += (r2[0] - roll) / FD_DY * vy
+            vz += (r2[1] - zc) / FD_DY * vy
     else:
         roll = roll_in
         zc = cst[C_ZC0] + z
+    out[O_GEO] = roll
+    out[O_GEO + 1] = zc - cst[C_ZC0]
+    out[O_GEO + 2] = vroll
+    out[O_GEO + 3] = vz
     worst = OK
     for side in range(2):
         sgn = -1.0 if side == 0 else 1.0

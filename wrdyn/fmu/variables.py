@@ -11,8 +11,10 @@ INPUTS = [
     ("ws.vx", "m/s", "forward speed (the rolling speed the creepages are divided by)", 83.3),
     ("ws.vy", "m/s", "lateral velocity", 0.0),
     ("ws.vyaw", "rad/s", "yaw rate", 0.0),
-    ("ws.vz", "m/s", "vertical velocity", 0.0),
-    ("ws.vroll", "rad/s", "roll rate", 0.0),
+    ("ws.vz", "m/s", "vertical velocity (normal_mode 0: added to the rate of the height the "
+                     "contact constraint gives from ws.vy and ws.vyaw)", 0.0),
+    ("ws.vroll", "rad/s", "roll rate (normal_mode 0: added to the rate of the roll the contact "
+                          "constraint gives from ws.vy and ws.vyaw; 0 unless the track adds one)", 0.0),
     ("ws.omega", "rad/s", "spin about the axle (0: free rolling, vx / nominal radius)", 0.0),
     ("load.left", "N", "vertical load on the left wheel (normal_mode 0)", 83.3e3),
     ("load.right", "N", "vertical load on the right wheel (normal_mode 0)", 83.3e3),
@@ -45,9 +47,18 @@ WHEEL_TEXT = {"Fx": "force from the rail on the wheelset, track x", "Fy": "force
               "creep_y": "lateral creepage of the main contact point",
               "spin": "spin creepage of the main contact point",
               "y_contact": "lateral track position (y) of the main contact point"}
-# Real outputs: left.* then right.*; Integer outputs: left.model, right.model, status
+# the wheelset's pose on its contact constraint, for the host's body kinematics
+WHEELSET_REAL = [("geo.roll", "rad", "wheelset roll angle (normal_mode 0: from the contact "
+                                     "geometry; 1: ws.roll)"),
+                 ("geo.z", "m", "wheelset centre height from its centred position (normal_mode 0: "
+                                "from the contact geometry; 1: ws.z)"),
+                 ("geo.vroll", "rad/s", "roll rate: ws.vroll plus, in normal_mode 0, the "
+                                        "constraint's d roll/d y ws.vy + d roll/d yaw ws.vyaw"),
+                 ("geo.vz", "m/s", "vertical velocity: ws.vz plus, in normal_mode 0, the "
+                                   "constraint's d z/d y ws.vy + d z/d yaw ws.vyaw")]
+# Real outputs: left.* then right.*, then geo.*; Integer outputs: left.model, right.model, status
 OUTPUTS = [(f"{side}.{name}", unit, f"{side} wheel: {WHEEL_TEXT[name]}")
-           for side in ("left", "right") for name, unit in WHEEL_REAL]
+           for side in ("left", "right") for name, unit in WHEEL_REAL] + WHEELSET_REAL
 INTEGER_OUTPUTS = [("left.model", "model of the left main point: 1 hertz-fastsim, 2 kp, 3 exact"),
                    ("right.model", "model of the right main point"),
                    ("status", "0 ok, 1 not converged, 2 no contact, 3 bad input, 4 patch at grid "

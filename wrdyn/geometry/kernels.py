@@ -35,6 +35,7 @@ from ..kernels.status import NO_CONTACT, NOT_CONVERGED, OK
 
 SCAN_STEP = 0.5e-3   # m, trace sampling when listing every contact point
 ROLL_SCAN_STEP = 1.0e-3   # m, coarser sampling inside the roll iteration (global minimum only)
+ROLL_FD_DY = 1e-6    # m, forward-difference step of the roll and height rates d/d dy (online)
 
 
 @kernel
