@@ -17,6 +17,7 @@
 
 #include "fmi2Functions.h"
 #include "wrdyn_config.h"
+#include "wrdyn_image.h"
 
 extern long long wrdyn_step(double *inp, double *par, double *out, double *mem);
 
@@ -48,13 +49,11 @@ static const char *STATUS_TEXT[] = {"ok", "not converged", "no contact", "bad in
                                     "patch at grid edge", "derailed"};
 
 static void logmsg(Instance *c, fmi2Status st, const char *cat, const char *fmt, ...) {
-    char buf[512];
     va_list ap;
-    if (!c || !c->cb.logger) return;
+    if (!c) return;
     va_start(ap, fmt);
-    vsnprintf(buf, sizeof buf, fmt, ap);
+    wrdyn_vlog(&c->cb, c->name, st, cat, fmt, ap);
     va_end(ap);
-    c->cb.logger(c->cb.componentEnvironment, c->name, st, cat, "%s", buf);
 }
 
 static const char *state_name(int st) {
@@ -120,29 +119,6 @@ static fmi2Status compute(Instance *c) {
     return fmi2OK;
 }
 
-static int load_image(Instance *c, const char *resource_uri) {
-    char path[4096];
-    const char *p = resource_uri;
-    FILE *f;
-    size_t got;
-    if (!p) return 0;
-    if (strncmp(p, "file://", 7) == 0) p += 7;
-    if (strncmp(p, "localhost/", 10) == 0) p += 9;
-    snprintf(path, sizeof path, "%s%swrdyn_image.bin", p, p[strlen(p) - 1] == '/' ? "" : "/");
-    f = fopen(path, "rb");
-    if (!f) {
-        logmsg(c, fmi2Error, "logStatusError", "cannot open %s", path);
-        return 0;
-    }
-    got = fread(c->mem, sizeof(double), NMEM, f);
-    fclose(f);
-    if (got != NMEM) {
-        logmsg(c, fmi2Error, "logStatusError", "%s holds %zu of %d values", path, got, NMEM);
-        return 0;
-    }
-    return 1;
-}
-
 static void set_defaults(Instance *c) {
     memcpy(c->inp, IN_START, sizeof c->inp);
     memcpy(c->par, PAR_START, sizeof c->par);
@@ -176,14 +152,13 @@ fmi2Component fmi2Instantiate(fmi2String name, fmi2Type type, fmi2String guid,
     }
     c = (Instance *)calloc(1, sizeof(Instance));
     if (!c) return NULL;
+    c->mem = wrdyn_read_image(cb, name, resources, (size_t)NMEM);
+    if (!c->mem) { free(c); return NULL; }
     c->magic = WRDYN_MAGIC;
     c->fmi_state = S_INSTANTIATED;
-    c->mem = (double *)malloc(sizeof(double) * (size_t)NMEM);
-    if (!c->mem) { free(c); return NULL; }
     c->cb = *cb;
     c->logging = logging;
     snprintf(c->name, sizeof c->name, "%s", name ? name : "wrdyn");
-    if (!load_image(c, resources)) { c->magic = 0; free(c->mem); free(c); return NULL; }
     set_defaults(c);
     return c;
 }

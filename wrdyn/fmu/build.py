@@ -50,8 +50,8 @@ def kernel_ir(block, step):
     return wrdyn_step.inspect_llvm(), wrdyn_step.native_name
 
 
-def compile_object(ir, native_name, path, triple=None):
-    """Compile the IR to an object file with the cfunc renamed to wrdyn_step."""
+def compile_object(ir, native_name, path, triple=None, symbol="wrdyn_step"):
+    """Compile the IR to an object file with the cfunc renamed to ``symbol``."""
     import llvmlite.binding as llvm
     llvm.initialize_native_target()
     llvm.initialize_native_asmprinter()
@@ -59,7 +59,7 @@ def compile_object(ir, native_name, path, triple=None):
     if triple:
         mod.triple = triple
     fn = mod.get_function(native_name)
-    fn.name = "wrdyn_step"
+    fn.name = symbol
     mod.verify()
     target = llvm.Target.from_triple(mod.triple)
     tm = target.create_target_machine(cpu="x86-64", features="", opt=2, reloc="pic",
@@ -205,33 +205,155 @@ def build(out_dir, progress=None, **build_options):
         facts["stubbed_functions"], facts["stubbed_data"] = funcs, datas
         (tmp / "stubs.c").write_text(stubs)
         (tmp / "wrdyn_config.h").write_text(config_header(guid, int(block.shape[0])))
-        (tmp / "exports.map").write_text("{ global: fmi2*; local: *; };\n")
-        fmu_root = tmp / "fmu"
-        (fmu_root / "binaries" / "linux64").mkdir(parents=True)
-        (fmu_root / "resources").mkdir()
-        (fmu_root / "sources").mkdir()
-        so = fmu_root / "binaries" / "linux64" / f"{MODEL_ID}.so"
+        fmu_root, so = _tree(tmp, MODEL_ID)
         step_log("linking the FMI 2.0 wrapper (gcc)")
-        run(["gcc", "-shared", "-fPIC", "-O2", "-fvisibility=hidden", f"-I{fmi_headers()}",
-             f"-I{tmp}", str(SOURCES / "wrdyn_fmu.c"), str(SOURCES / "numba_support.c"),
-             str(tmp / "stubs.c"), str(tmp / "kernel.o"), "-o", str(so),
-             f"-Wl,--version-script={tmp / 'exports.map'}", "-Wl,--no-undefined", "-lm"])
+        _link([SOURCES / "wrdyn_fmu.c"], tmp, so)
         facts["win64"] = _win64(ir, native, tmp, fmu_root, guid, block)
         block.tofile(fmu_root / "resources" / "wrdyn_image.bin")
-        for f in ("wrdyn_fmu.c", "numba_support.c"):
+        for f in ("wrdyn_fmu.c", "wrdyn_image.h", "numba_support.c"):
             shutil.copy(SOURCES / f, fmu_root / "sources" / f)
         info = (f"{ws.wheel.name} on {ws.rail.name}, gauge {ws.gauge} m, back-to-back "
                 f"{ws.back_to_back} m, r0 {ws.nominal_radius} m, inclination "
                 f"{ws.rail_inclination:.5f}")
         (fmu_root / "modelDescription.xml").write_text(model_description(guid, info))
         facts["binary_bytes"] = so.stat().st_size
-        path = out_dir / f"{MODEL_ID}.fmu"
-        with zipfile.ZipFile(path, "w", zipfile.ZIP_DEFLATED) as z:
-            for f in sorted(fmu_root.rglob("*")):
-                if f.is_file():
-                    z.write(f, f.relative_to(fmu_root).as_posix())
+        path = _zip(fmu_root, out_dir / f"{MODEL_ID}.fmu")
         shutil.copy(so, out_dir / so.name)
     return path, facts
+
+
+def _tree(tmp, model_id):
+    """The FMU's folder tree under tmp; returns (root, path of the linux64 binary)."""
+    root = tmp / "fmu"
+    for d in ("binaries/linux64", "resources", "sources"):
+        (root / d).mkdir(parents=True)
+    return root, root / "binaries" / "linux64" / f"{model_id}.so"
+
+
+def _zip(root, path):
+    with zipfile.ZipFile(path, "w", zipfile.ZIP_DEFLATED) as z:
+        for f in sorted(root.rglob("*")):
+            if f.is_file():
+                z.write(f, f.relative_to(root).as_posix())
+    return path
+
+
+def _link(sources, tmp, so):
+    """gcc: the wrapper, numba's support and stubs, the kernel object -> so (fmi2* only)."""
+    (tmp / "exports.map").write_text("{ global: fmi2*; local: *; };\n")
+    run(["gcc", "-shared", "-fPIC", "-O2", "-fvisibility=hidden", f"-I{fmi_headers()}",
+         f"-I{tmp}", *map(str, sources), str(SOURCES / "numba_support.c"), str(tmp / "stubs.c"),
+         str(tmp / "kernel.o"), "-o", str(so), f"-Wl,--version-script={tmp / 'exports.map'}",
+         "-Wl,--no-undefined", "-lm"])
+
+
+def build_dynamics(out_dir, model="wheelset", progress=None, speed=30.0, **build_options):
+    """Build DIR/wrdyn_dynamics.fmu: the wheelset or bogie dynamics as a Model Exchange FMU
+    (wrdyn.fmu.dynamics_me) on the build options' wheelset; returns its path and facts."""
+    from . import wheelset_from
+    from .dynamics_me import ME_ID, block_rhs_function, kernel_ir as me_ir, me_layout, me_model
+    log = progress or (lambda msg: None)
+    out_dir = Path(out_dir)
+    out_dir.mkdir(parents=True, exist_ok=True)
+    ws = wheelset_from(build_options)
+    m = me_model(model, ws)
+    log("compiling the equations (numba)")
+    block, specs, template, states, outs, nw = me_layout(m, speed)
+    from ..dynamics.contact import PER_WHEELSET
+    nx, nrec = len(states), nw * PER_WHEELSET
+    ir, native = me_ir(nx, nrec, int(block.shape[0]), block_rhs_function(specs, template))
+    guid = "{" + str(uuid.UUID(hashlib.md5(ir.encode() + block.tobytes()).hexdigest())) + "}"
+    facts = {"guid": guid, "memory_block_bytes": int(block.nbytes), "states": states,
+             "outputs": [o[0] for o in outs], "model": model}
+    with tempfile.TemporaryDirectory() as tmp:
+        tmp = Path(tmp)
+        log("LLVM IR -> object (llvmlite)")
+        compile_object(ir, native, tmp / "kernel.o", symbol="wrdyn_deriv")
+        stubs, funcs, datas = stubs_source(ir)
+        (tmp / "stubs.c").write_text(stubs)
+        (tmp / "wrdyn_me_config.h").write_text("\n".join([
+            "/* generated by wrdyn.fmu.build */", f"#define NX {nx}", f"#define NREC {nrec}",
+            f"#define NOUT {len(outs)}", f"#define NMEM {int(block.shape[0])}",
+            f'#define WRDYN_GUID "{guid}"', f"#define SPEED_START {float(speed)!r}",
+            "#define SPEED_LO 0.1", "#define SPEED_HI 200.0",
+            _c_array("X_START", "double", ["0.0"] * nx),
+            _c_array("X_NOMINAL", "double", ["1.0"] * nx),
+            _c_array("OUT_IDX", "int", [str(o[2]) for o in outs]), ""]))
+        root, so = _tree(tmp, ME_ID)
+        log("linking the FMI 2.0 Model Exchange wrapper (gcc)")
+        _link([SOURCES / "wrdyn_me.c"], tmp, so)
+        block.tofile(root / "resources" / "wrdyn_image.bin")
+        for f in ("wrdyn_me.c", "wrdyn_image.h", "numba_support.c"):
+            shutil.copy(SOURCES / f, root / "sources" / f)
+        info = (f"{model} dynamics (Hertz + FASTSIM, geometry table) on {ws.wheel.name} / "
+                f"{ws.rail.name}; input speed [m/s]")
+        (root / "modelDescription.xml").write_text(me_description(guid, info, states, outs, speed))
+        facts["binary_bytes"] = so.stat().st_size
+        path = _zip(root, out_dir / f"{ME_ID}.fmu")
+    return path, facts
+
+
+def _state_unit(name):
+    base = name.rsplit(".", 1)[-1]
+    rate = base.startswith("v")
+    base = base[1:] if rate else base
+    unit = "m" if base in ("y", "z", "s") else "rad"
+    return unit + ("/s" if rate else "")
+
+
+def me_description(guid, info, states, outs, speed):
+    """modelDescription.xml of the dynamics' ME FMU (value references as in wrdyn_me.c)."""
+    from .dynamics_me import ME_ID
+    nx = len(states)
+    v = [f'    <ScalarVariable name="speed" valueReference="0" causality="input" '
+         f'variability="continuous" description="running speed [m/s] (0.1-200)">\n'
+         f'      <Real unit="m/s" start="{float(speed)!r}"/>\n    </ScalarVariable>']
+    for k, n in enumerate(states):
+        v.append(f'    <ScalarVariable name="{escape(n)}" valueReference="{k + 1}" causality="local" '
+                 f'variability="continuous" initial="exact" description="state">\n'
+                 f'      <Real unit="{_state_unit(n)}" start="0.0"/>\n    </ScalarVariable>')
+    for k, n in enumerate(states):
+        u = _state_unit(n)
+        du = u + "/s" if "/s" not in u else u.replace("/s", "/s2")
+        v.append(f'    <ScalarVariable name="der({escape(n)})" valueReference="{nx + 1 + k}" '
+                 f'causality="local" variability="continuous">\n'
+                 f'      <Real unit="{du}" derivative="{k + 2}"/>\n    </ScalarVariable>')
+    for k, (n, u, _) in enumerate(outs):
+        ua = f' unit="{u}"' if u != "1" else ""
+        v.append(f'    <ScalarVariable name="{escape(n)}" valueReference="{2 * nx + 1 + k}" '
+                 f'causality="output" variability="continuous">\n'
+                 f'      <Real{ua}/>\n    </ScalarVariable>')
+    units = sorted({_state_unit(n) for n in states} | {u for _, u, _ in outs if u != "1"} | {"m/s"}
+                   | {(_state_unit(n) + "/s") if "/s" not in _state_unit(n)
+                      else _state_unit(n).replace("/s", "/s2") for n in states})
+    out_idx = [2 + 2 * nx + k for k in range(len(outs))]
+    der_idx = [2 + nx + k for k in range(nx)]
+    unk = lambda idx: "\n".join(f'      <Unknown index="{i}"/>' for i in idx)   # noqa: E731
+    return f"""<?xml version="1.0" encoding="UTF-8"?>
+<fmiModelDescription fmiVersion="2.0" modelName="{ME_ID}" guid="{guid}"
+  description="{escape('wrdyn ' + info)}" generationTool="wrdyn" variableNamingConvention="structured"
+  numberOfEventIndicators="0">
+  <ModelExchange modelIdentifier="{ME_ID}" canNotUseMemoryManagementFunctions="true"/>
+  <UnitDefinitions>
+{chr(10).join(f'    <Unit name="{u}"/>' for u in units)}
+  </UnitDefinitions>
+  <DefaultExperiment startTime="0" stopTime="1"/>
+  <ModelVariables>
+{chr(10).join(v)}
+  </ModelVariables>
+  <ModelStructure>
+    <Outputs>
+{unk(out_idx)}
+    </Outputs>
+    <Derivatives>
+{unk(der_idx)}
+    </Derivatives>
+    <InitialUnknowns>
+{unk(out_idx + der_idx)}
+    </InitialUnknowns>
+  </ModelStructure>
+</fmiModelDescription>
+"""
 
 
 def _win64(ir, native, tmp, fmu_root, guid, block):

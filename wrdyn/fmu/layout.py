@@ -81,14 +81,20 @@ def image(tree):
     return np.concatenate(parts), specs, template
 
 
-def _source(specs, template):
-    lines = ["def block_step(inp, par, out, mem):"]
+def leaf_lines(specs):
+    """Source lines that carve each leaf a<k> out of the block ``mem`` (views, no copies)."""
+    lines = []
     for k, (off, dt, shape) in enumerate(specs):
         count = int(np.prod(shape)) if shape else 1
         nd = -(-count * np.dtype(dt).itemsize // 8)
         view = f"mem[{off}:{off + nd}]" if dt == "float64" else \
             f"mem[{off}:{off + nd}].view(np.{dt})[:{count}]"
         lines.append(f"    a{k} = {view}.reshape({tuple(int(s) for s in shape)!r})")
+    return lines
+
+
+def _source(specs, template):
+    lines = ["def block_step(inp, par, out, mem):"] + leaf_lines(specs)
 
     def expr(t):
         if isinstance(t, tuple):
