@@ -93,6 +93,10 @@ def main():
     cached = [run_c_host(exe, so, res, guid, 1_000_000, 1, 10_000_000)[1] for _ in range(3)]
     print(f"{'cached (no kernel call)':27s} C host {np.median(cached):.1f} ns per doStep + getReal "
           f"(target overhead <= 1 us: {'met' if np.median(cached) <= 1000 else 'NOT met'})")
+    _, ns, (r0, r1) = run_c_host(exe, so, res, guid, 1_000_000, 1, 1, 1, rss=True)
+    print(f"soak: 1e6 steps, Hertz + FASTSIM on the table, inputs changed every step: "
+          f"{ns / 1e3:.1f} us per step, resident memory {r0 / 1e3:.1f} MB after the first step, "
+          f"{r1 / 1e3:.1f} MB at the end ({r1 - r0:+d} kB)")
     print(f"binary {facts['binary_bytes'] / 1e3:.0f} kB, memory block {facts['memory_block_bytes'] / 1e6:.1f} MB "
           f"per instance; win64: {facts['win64']}")
 
