@@ -109,8 +109,9 @@ static fmi2Status compute(Instance *c) {
             }
         logmsg(c, fmi2Error, "logStatusError",
                "bad input: normal_mode 0 needs load.left > 0 and load.right > 0 (got %g, %g), "
-               "and the wheelset must reach both rails (ws.y %g m)", c->inp[IN_LOAD_LEFT],
-               c->inp[IN_LOAD_RIGHT], c->inp[0]);
+               "the wheelset must reach both rails (ws.y %g m), and with a fixed dx (%g m) "
+               "each patch must fit the FMU's KP / exact grid of 64 x 64 cells",
+               c->inp[IN_LOAD_LEFT], c->inp[IN_LOAD_RIGHT], c->inp[0], c->par[PAR_DX]);
         return fmi2Error;
     }
     if (st != 0 && c->logging)

@@ -99,6 +99,7 @@ def config_header(guid, nmem):
         f"#define N_ROUT {len(V.OUTPUTS)}", f"#define NMEM {nmem}",
         f'#define WRDYN_GUID "{guid}"',
         f"#define IN_LOAD_LEFT {idx['load.left']}", f"#define IN_LOAD_RIGHT {idx['load.right']}",
+        f"#define PAR_DX {[n for n, *_ in V.REAL_PARAMETERS].index('dx')}",
         _c_array("IN_START", "double", [repr(float(v)) for v in inp]),
         _c_array("PAR_START", "double", [repr(float(v)) for v in par]),
         _c_array("IN_LO", "double", [repr(v) for v in in_lo]),
