@@ -42,9 +42,10 @@ def add_parser(sub):
                         "dimensionless; see models/switch/thresholds.json)")
     s.add_argument("--strategy-file", default=None, metavar="TOML",
                    help="more strategies ([[strategy]] name, model, thresholds, gap, dx_mm, cells)")
+    from .bench.scenarios import NAMES
     s.add_argument("--scenarios", default=None, metavar="A,B",
-                   help="hertzian, s1002-uic60, s1002cn-cn60, worn, tangent-recorded, curve-recorded, "
-                        "tangent-run, critical-speed (default all; --quick: all but critical-speed)")
+                   help=", ".join(NAMES) + " (default all; --quick: all but critical-speed; "
+                        "see docs/bench.md)")
     s.add_argument("--workers", type=int, default=None,
                    help="LocalCluster worker processes (default: one per core; 0 = in this process)")
     s.add_argument("--scheduler", default=None, metavar="ADDRESS",

@@ -114,13 +114,13 @@ def table(stats):
     """The terminal table (one row per strategy and scenario)."""
     def f(v, fmt):
         return "-" if v is None else format(v, fmt)
-    lines = [f"{'strategy':16s} {'scenario':17s} {'cases':>5s} {'fail':>4s} {'p50%':>7s} "
+    lines = [f"{'strategy':16s} {'scenario':21s} {'cases':>5s} {'fail':>4s} {'p50%':>7s} "
              f"{'p95%':>7s} {'max%':>7s} {'<=2%':>6s} {'cost us':>9s} {'x exact':>8s} "
              f"{'area p95%':>9s} {'pmax p95%':>9s} {'wear p50%':>9s}"]
     for name, per in stats.items():
         for sc, s in per.items():
             lines.append(
-                f"{name:16s} {sc:17s} {s['cases']:5d} {s['failed']:4d} {f(s['p50'], '7.2f')} "
+                f"{name:16s} {sc:21s} {s['cases']:5d} {s['failed']:4d} {f(s['p50'], '7.2f')} "
                 f"{f(s['p95'], '7.2f')} {f(s['max'], '7.2f')} "
                 f"{f(None if s.get('within_2pct') is None else 100 * s['within_2pct'], '5.1f'):>6s} "
                 f"{f(s['mean_cost_us'], '9.1f')} {f(s.get('cost_vs_exact'), '8.4f')} "
@@ -138,11 +138,11 @@ def run_table(stats):
                 continue
             c, cr = s.get("critical_speed_m_s"), s.get("critical_speed_reference_m_s")
             crit = "-" if c is None else f"{c:6.2f} vs {cr:6.2f} m/s ({100 * s['critical_speed_deviation']:+.1f} %)"
-            lines.append(f"{name:16s} {sc:17s} {100 * s['trajectory_deviation']:11.2f} "
+            lines.append(f"{name:16s} {sc:21s} {100 * s['trajectory_deviation']:11.2f} "
                          f"{s['wall_s_per_simulated_s']:10.2f}  {crit}")
     if not lines:
         return ""
-    return "\n".join([f"{'strategy':16s} {'run':17s} {'deviation%':>11s} {'wall s/s':>10s}  "
+    return "\n".join([f"{'strategy':16s} {'run':21s} {'deviation%':>11s} {'wall s/s':>10s}  "
                       "critical speed (exact run's)"] + lines)
 
 

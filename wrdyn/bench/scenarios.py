@@ -7,6 +7,8 @@ wrdyn.bench.timedomain), keyed so that a resumed run finds them again.
 | s1002-uic60 | right-wheel contact points, dy -8..+10 mm (1 mm; quick 3 mm), yaw -25, -10, 0, 10, 25 mrad (quick 0, 25), kinematic creepages at 30 m/s scaled 1 and 0.2 (quick 0.2) | built-in profiles, 1:40 |
 | s1002cn-cn60 | the same on the seed paper's pair (back-to-back 1.353 m, r0 0.43 m) | built-in profiles |
 | worn | the same on the measured pair Car7216_0001r.whl on avg_HR.BAN | ../shared/profiles |
+| tangent-s1002-uic60, tangent-s1002cn-cn60 | the fast-tier issue's tangent distribution: dy -4..4 mm (0.5 mm), yaw -3..3 mrad (1.5 mrad), creepages at 30 m/s unscaled | built-in profiles |
+| curve-s1002-uic60, curve-s1002cn-cn60 | its curve distribution with flange contact: dy 4..10 mm (0.5 mm), yaw 2..8 mrad (2 mrad) | built-in profiles |
 | tangent-recorded | positions, velocities and wheel loads recorded every 0.1 s (quick 0.3 s) from a Hertz + FASTSIM run of the S1002/UIC60 wheelset at 30 m/s on tangent track with ERRI-low irregularities | wrdyn.dynamics |
 | curve-recorded | the same from the Manchester bogie's leading wheelset entering a 300 m curve with 60 mm cant at 70 km/h and ERRI-low irregularities (flange contact on the outer, right wheel: dy 5-7 mm, yaw 7-9 mrad) | wrdyn.dynamics |
 | tangent-run | one simulation per strategy (wrdyn.bench.timedomain), 0.5 s (quick 0.2 s) | wrdyn.dynamics |
@@ -34,7 +36,14 @@ PAIRS = {
                  nominal_radius=0.46, rail_inclination=1 / 40),
 }
 POINT = dict(load=80e3, mu=0.3, E=206e9, nu=0.28, vx=30.0)
-NAMES = ("hertzian", "s1002-uic60", "s1002cn-cn60", "worn", "tangent-recorded",
+#: the fast-tier issue's distributions on the two standard pairs: tangent track (dy +-4 mm,
+#: yaw +-3 mrad) and curves with flange contact (dy 4..10 mm, yaw 2..8 mrad); kinematic
+#: creepages at 30 m/s, 80 kN, mu 0.3. Grids over the ranges, not random draws, so that a
+#: resumed run finds the same cases.
+DISTRIBUTIONS = {"tangent": (np.arange(-4.0, 4.01, 0.5), np.arange(-3.0, 3.01, 1.5)),
+                 "curve": (np.arange(4.0, 10.01, 0.5), np.arange(2.0, 8.01, 2.0))}
+DIST_PAIRS = {f"{d}-{p}": (d, p) for d in DISTRIBUTIONS for p in ("s1002-uic60", "s1002cn-cn60")}
+NAMES = ("hertzian", "s1002-uic60", "s1002cn-cn60", "worn", *DIST_PAIRS, "tangent-recorded",
          "curve-recorded", "tangent-run", "critical-speed")
 QUICK = NAMES[:-1]
 
@@ -115,6 +124,21 @@ def position_bank(name, quick, shared):
     return Scenario(name, "point", _keyed(name, cases), f"{setup['wheel']} on {setup['rail']}"), None
 
 
+def distribution_bank(name, quick):
+    """Right-wheel points over the fast-tier issue's tangent or curve distribution (mm, mrad
+    grids; quick: every other dy and the end yaws)."""
+    dist, pair = DIST_PAIRS[name]
+    dys, yaws = DISTRIBUTIONS[dist]
+    if quick:
+        dys, yaws = dys[::4], yaws[[0, -1]]
+    pos = [(dy * 1e-3, yaw * 1e-3, POINT["vx"], 0.0, 0.0, POINT["load"]) for dy in dys
+           for yaw in yaws]
+    cases = _points(dict(PAIRS[pair]), pos, (1.0,))
+    return Scenario(name, "point", _keyed(name, cases),
+                    f"{dist} distribution on {pair}: dy {dys[0]:g}..{dys[-1]:g} mm, yaw "
+                    f"{yaws[0]:g}..{yaws[-1]:g} mrad")
+
+
 def recorded(name, quick):
     """Positions from a Hertz + FASTSIM simulation (see the module docstring)."""
     from .. import dynamics as dyn
@@ -181,6 +205,8 @@ def build(names=None, quick=False, strategies=(), shared=None, progress=None):
             out.append((hertzian(quick), None))
         elif n in PAIRS:
             out.append(position_bank(n, quick, shared))
+        elif n in DIST_PAIRS:
+            out.append((distribution_bank(n, quick), None))
         elif n.endswith("-recorded"):
             out.append((recorded(n, quick), None))
         else:
