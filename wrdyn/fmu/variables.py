@@ -4,7 +4,7 @@
 # (name, unit, description, start) -- Real inputs, index = position in the input array
 INPUTS = [
     ("ws.y", "m", "lateral shift of the wheelset from the track centre line (> 0 to the right)", 0.0),
-    ("ws.yaw", "rad", "yaw angle (> 0 anticlockwise seen from above)", 0.0),
+    ("ws.yaw", "rad", "yaw angle (> 0 turns the forward axis toward +y: clockwise seen from above)", 0.0),
     ("ws.z", "m", "vertical displacement of the wheelset centre from its nominal height "
                   "(normal_mode 1 only)", 0.0),
     ("ws.roll", "rad", "roll angle (normal_mode 1 only; mode 0 finds it from the contact)", 0.0),
