@@ -64,13 +64,8 @@ def me_layout(model, speed=30.0):
 
 
 def _source(specs, template):
-    from .layout import leaf_lines
+    from .layout import expr, leaf_lines
     lines = ["def block_rhs(t, x, inp, dx, rec, mem):"] + leaf_lines(specs)
-
-    def expr(t, top=False, k=None):
-        if isinstance(t, tuple):
-            return "(" + "".join(expr(x) + ", " for x in t) + ")"
-        return f"a{t}"
     parts = [expr(t) if i != S_GMODE else f"a{template[i]}[0]" for i, t in enumerate(template)]
     lines.append(f"    a{template[S_VT]}[1, 0] = inp[0]")
     lines.append("    return rhs(t, x, (" + ", ".join(parts) + ",), dx, rec)")
