@@ -81,6 +81,13 @@ def image(tree):
     return np.concatenate(parts), specs, template
 
 
+def expr(t):
+    """Source of a template entry: a leaf a<k> or a nested tuple of them."""
+    if isinstance(t, tuple):
+        return "(" + "".join(expr(x) + ", " for x in t) + ")"
+    return f"a{t}"
+
+
 def leaf_lines(specs):
     """Source lines that carve each leaf a<k> out of the block ``mem`` (views, no copies)."""
     lines = []
@@ -95,11 +102,6 @@ def leaf_lines(specs):
 
 def _source(specs, template):
     lines = ["def block_step(inp, par, out, mem):"] + leaf_lines(specs)
-
-    def expr(t):
-        if isinstance(t, tuple):
-            return "(" + "".join(expr(x) + ", " for x in t) + ")"
-        return f"a{t}"
     lines.append("    return fmu_step(inp, par, out, " + ", ".join(expr(t) for t in template) + ")")
     return "\n".join(lines) + "\n"
 
