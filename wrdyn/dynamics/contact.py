@@ -1,6 +1,7 @@
 """njit kernel: the wheel-rail forces of one wheelset inside the integrator.
 
-:func:`wheelset_geometry` and :func:`wheelset_forces` take the wheelset's pose and velocities relative to its rails and
+:func:`wheelset_geometry` (shared with the FMU: :mod:`wrdyn.contact.wheelset_kernels`)
+and :func:`wheelset_forces` take the wheelset's pose and velocities relative to its rails and
 returns, per wheel, the FMU's outputs (forces and moments ON THE WHEELSET in track axes about
 its centre, Fn, the main point's creepages and position). Two contact kinds:
 
@@ -16,10 +17,8 @@ its centre, Fn, the main point's creepages and position). Two contact kinds:
   at the given height z (from the centred position's) and roll.
 """
 from ..kernels import kernel
-from ..kernels.status import NO_CONTACT, OK
-from ..geometry.kernels import ROLL_FD_DY as FD_DY, contact_points, solve_roll
-from ..geometry.table_kernels import table_geometry
-from ..contact.wheelset_kernels import WHEEL_OUT, wheel_outputs
+from ..kernels.status import OK
+from ..contact.wheelset_kernels import WHEEL_OUT, wheel_outputs, worse_status
 from ..contact.wheel_kernels import WH_QN
 
 LINEAR, WRDYN = 0, 1
@@ -52,59 +51,6 @@ def linear_contact(dy, yaw, vy, vyaw, V, lam, r0, b, f11, f22, rec):
         rec[o + 8] = eta
         rec[o + 10] = ry
         rec[o + R_TG] = abs(fx * xi) + abs(fy * eta)
-    return OK
-
-
-@kernel
-def wheelset_geometry(geo_mode, force_mode, dy, yaw, z, roll, dg, D, W, tspec, thead, tpts,
-                      pts2, npts, geo, tmp2, ntmp):
-    """Contact points of both wheels: pts2[2, max_points, PT_SIZE] (each side in its
-    right-side form), npts[2]; geo[0:6] = roll, zc and, on the constraint (force_mode), their
-    derivatives by dy and yaw (online: by dy only, differenced). On the constraint roll and
-    height come from the geometry (the table when geo_mode is 1 and (dy, yaw) inside it);
-    else from z (centre height above the centred wheelset's) and roll. dg [m]: gauge widening
-    (each rail moved outward by dg / 2): the roll and height are those at the mean shift, each
-    wheel's points those at its own shift from its rail (dy + dg/2 left, dy - dg/2 right).
-    tmp2, ntmp: scratch like pts2, npts. Returns the status."""
-    wbp, wc, rbp, rc, tab_g, tab_v, cst = D
-    wgeo, pts, creep, fn, pout, wout, r2, pose, mat, dxy, thr, resn, ws, grids, grids2 = W
-    r0 = cst[0]
-    eta0 = cst[1]
-    if force_mode:
-        if geo_mode == 1 and table_geometry(tspec, thead, tpts, dy, yaw, pts2, npts, geo):
-            if dg == 0.0:
-                return OK
-            for side in range(2):
-                d = dy + 0.5 * dg if side == 0 else dy - 0.5 * dg
-                if table_geometry(tspec, thead, tpts, d, yaw, tmp2, ntmp, r2):
-                    npts[side] = ntmp[side]
-                    for i in range(ntmp[side]):
-                        for f in range(pts2.shape[2]):
-                            pts2[side, i, f] = tmp2[side, i, f]
-            return OK
-        st = solve_roll(dy, yaw, wbp, wc, rbp, rc, r0, eta0, wgeo, r2)
-        if st != OK:
-            npts[0] = 0
-            npts[1] = 0
-            return st
-        for k in range(6):
-            geo[k] = 0.0
-        geo[0] = r2[0]
-        geo[1] = r2[1]
-        # d/d dy by a forward difference (the kinematic roll and vertical velocities)
-        if solve_roll(dy + FD_DY, yaw, wbp, wc, rbp, rc, r0, eta0, wgeo, r2) == OK:
-            geo[2] = (r2[0] - geo[0]) / FD_DY
-            geo[4] = (r2[1] - geo[1]) / FD_DY
-    else:
-        for k in range(6):
-            geo[k] = 0.0
-        geo[0] = roll
-        geo[1] = cst[3] + z
-    for side in range(2):
-        sgn = -1.0 if side == 0 else 1.0
-        d = dy + 0.5 * dg if side == 0 else dy - 0.5 * dg
-        npts[side] = contact_points(sgn * d, sgn * yaw, sgn * geo[0], geo[1], wbp, wc, rbp, rc,
-                                    r0, eta0, cst[2], wgeo, pts2[side])
     return OK
 
 
@@ -152,8 +98,5 @@ def wheelset_forces(force_mode, pts2, npts, geo, dy, dg, yaw, vx, vy, vz, vroll,
         rec[o + R_MODEL] = r2[0]
         rec[o + R_TG] = r2[1]
         rec[o + R_STATUS] = st
-        if st != OK and st != NO_CONTACT:
-            worst = max(worst, st)
-        elif st == NO_CONTACT and worst == OK:
-            worst = NO_CONTACT
+        worst = worse_status(worst, st)
     return worst

@@ -41,8 +41,8 @@ import math
 
 from ..kernels import kernel
 from ..contact.wheel_kernels import MAX_POINTS
-from .contact import (LINEAR, PER_WHEEL, R_DY, R_SL, R_YAW, linear_contact, wheelset_forces,
-                      wheelset_geometry)
+from ..contact.wheelset_kernels import wheelset_geometry
+from .contact import LINEAR, PER_WHEEL, R_DY, R_SL, R_YAW, linear_contact, wheelset_forces
 from ..geometry.kernels import PT_GAP, PT_S
 from .track import CH_ALIGN, CH_CANT, CH_CROSS, CH_CURV, CH_GAUGE, CH_VERT, G_ACC, N_CH
 

@@ -4,17 +4,16 @@
 :mod:`wrdyn.fmu.variables`; D the data baked at build time (profiles' splines, Kalker's table,
 constants), W the workspace (:func:`wrdyn.fmu.layout.workspace`), T the contact geometry
 table over dy x yaw and its scratch (:func:`wrdyn.fmu.layout.table_data`; parameter
-``geometry`` 1 uses it in normal_mode 0, online outside its range). No allocation, no raising:
+``geometry`` 1 uses it in normal_mode 0, online outside its range: the dynamics' own
+:func:`wrdyn.contact.wheelset_kernels.wheelset_geometry`). No allocation, no raising:
 bad input returns BAD_INPUT (the wrapper answers fmi2Error), no contact is a result.
 """
 import math
 
 from ..kernels import kernel
 from ..kernels.status import BAD_INPUT, NO_CONTACT, OK
-from ..geometry.kernels import ROLL_FD_DY as FD_DY, contact_points, solve_roll
-from ..geometry.table_kernels import table_geometry
 from ..contact.wheel_kernels import WH_SIZE
-from ..contact.wheelset_kernels import wheel_outputs
+from ..contact.wheelset_kernels import wheel_outputs, wheelset_geometry, worse_status
 from .variables import INPUTS, OUTPUTS, REAL_PARAMETERS, WHEEL_REAL, limit_vectors
 
 
@@ -46,7 +45,7 @@ def fmu_step(inp, par, out, D, W, T):
     """One evaluation; returns the worst status of the two wheels (0 ok)."""
     wbp, wc, rbp, rc, tab_g, tab_v, cst = D
     geo, pts, creep, fn, pout, wout, r2, pose, mat, dxy, thr, resn, ws, grids, grids2 = W
-    tspec, thead, tpts, pts2, npts, tgeo = T
+    tspec, thead, tpts, pts2, npts, tgeo, tmp2, ntmp = T
     for k in range(out.shape[0]):
         out[k] = 0.0
     nos = N_RO + 2
@@ -77,53 +76,34 @@ def fmu_step(inp, par, out, D, W, T):
     dxy[0] = dx
     dxy[1] = dx
     prof = (wbp, wc, rbp, rc, r0, eta0)
-    tabled = mode == 0 and use_table and table_geometry(tspec, thead, tpts, dy, yaw, pts2, npts,
-                                                         tgeo)
-    if tabled:
-        roll = tgeo[0]
-        zc = tgeo[1]
-        # the constraint's roll and height rates (the dynamics' wheelset on its constraint)
+    st = wheelset_geometry(1 if use_table else 0, mode == 0, dy, yaw, z, roll_in, 0.0, D, W,
+                           tspec, thead, tpts, pts2, npts, tgeo, tmp2, ntmp)
+    if st != OK:
+        out[nos] = BAD_INPUT if st != NO_CONTACT else NO_CONTACT
+        return out[nos]
+    roll = tgeo[0]
+    zc = tgeo[1]
+    if mode == 0:
+        # the constraint's roll and height rates (as the dynamics' wheelset on its constraint)
         vroll += tgeo[2] * vy + tgeo[3] * vyaw
         vz += tgeo[4] * vy + tgeo[5] * vyaw
-    elif mode == 0:
-        st = solve_roll(dy, yaw, wbp, wc, rbp, rc, r0, eta0, geo, r2)
-        if st != OK:
-            out[nos] = BAD_INPUT if st != NO_CONTACT else NO_CONTACT
-            return out[nos]
-        roll = r2[0]
-        zc = r2[1]
-        # their rates by a forward difference in dy (as the dynamics' online geometry)
-        if solve_roll(dy + FD_DY, yaw, wbp, wc, rbp, rc, r0, eta0, geo, r2) == OK:
-            vroll += (r2[0] - roll) / FD_DY * vy
-            vz += (r2[1] - zc) / FD_DY * vy
-    else:
-        roll = roll_in
-        zc = cst[C_ZC0] + z
     out[O_GEO] = roll
     out[O_GEO + 1] = zc - cst[C_ZC0]
     out[O_GEO + 2] = vroll
     out[O_GEO + 3] = vz
     worst = OK
     for side in range(2):
-        sgn = -1.0 if side == 0 else 1.0
-        if tabled:
-            n = npts[side]
-            for i in range(n):
-                for f in range(pts.shape[1]):
-                    pts[i, f] = pts2[side, i, f]
-        else:
-            n = contact_points(sgn * dy, sgn * yaw, sgn * roll, zc, wbp, wc, rbp, rc, r0, eta0,
-                               cst[C_MAXGAP], geo, pts)
+        n = npts[side]
+        for i in range(n):
+            for f in range(pts.shape[1]):
+                pts[i, f] = pts2[side, i, f]
         q = q_left if side == 0 else q_right
         st = wheel_outputs(side, pts, n, dy, yaw, roll, zc, vx, vy, vz, vroll, vyaw, omega, q,
                            mode == 0, model, kind, mu, prof, mat, thr, dxy, resn, tab_g, tab_v,
                            ws, grids, grids2, creep, fn, pout, wout, pose, cst[C_TIP],
                            out[side * PER_WHEEL:(side + 1) * PER_WHEEL], r2)
         out[N_RO + side] = r2[0]
-        if st != OK and st != NO_CONTACT:
-            worst = max(worst, st)
-        elif st == NO_CONTACT and worst == OK:
-            worst = NO_CONTACT
+        worst = worse_status(worst, st)
     out[nos] = worst
     for k in range(WH_SIZE):
         wout[k] = 0.0

@@ -50,12 +50,14 @@ def workspace(grid_max=FMU_GRID_MAX, warm_slots=0):
 
 def table_data(wheelset):
     """T: the contact geometry table over dy x yaw (wrdyn.geometry.table, cached on disk) and
-    its interpolation scratch (points of both sides, their counts, roll / height)."""
+    the scratch of :func:`wrdyn.contact.wheelset_kernels.wheelset_geometry` (points of both
+    sides and their counts, roll / height and their derivatives, and a second points/counts
+    pair)."""
     from ..geometry.table import geometry_table
     t = geometry_table(wheelset)
+    pts2 = (np.zeros((2, wk.MAX_POINTS, gkern.PT_SIZE)), np.zeros(2, dtype=np.int64))
     return (np.ascontiguousarray(t.spec), np.ascontiguousarray(t.head),
-            np.ascontiguousarray(t.pts), np.zeros((2, wk.MAX_POINTS, gkern.PT_SIZE)),
-            np.zeros(2, dtype=np.int64), np.zeros(6))
+            np.ascontiguousarray(t.pts), *pts2, np.zeros(6), *(a.copy() for a in pts2))
 
 
 def _flatten(tree, leaves):
