@@ -116,15 +116,20 @@ def _defaults():
     return default_vectors()
 
 
+def real(name, vr, causality, variability, unit, desc, start=None, initial=None,
+         derivative=None):
+    """One Real ScalarVariable of a model description (unit "1" or None: no unit)."""
+    attrs = f'name="{escape(name)}" valueReference="{vr}" causality="{causality}" ' \
+            f'variability="{variability}"' + (f' initial="{initial}"' if initial else "") + \
+            f' description="{escape(desc)}"'
+    s = f' start="{start!r}"' if start is not None else ""
+    u = f' unit="{unit}"' if unit and unit != "1" else ""
+    d = f' derivative="{derivative}"' if derivative is not None else ""
+    return f"    <ScalarVariable {attrs}>\n      <Real{u}{s}{d}/>\n    </ScalarVariable>"
+
+
 def model_description(guid, build_info):
     outputs = []
-
-    def real(name, vr, causality, variability, unit, desc, start=None):
-        attrs = f'name="{escape(name)}" valueReference="{vr}" causality="{causality}" ' \
-                f'variability="{variability}" description="{escape(desc)}"'
-        s = f' start="{start!r}"' if start is not None else ""
-        u = f' unit="{unit}"' if unit and unit != "1" else ""
-        return f"    <ScalarVariable {attrs}>\n      <Real{u}{s}/>\n    </ScalarVariable>"
 
     rv, iv = V.value_references()
     entries = []
@@ -302,31 +307,25 @@ def _state_unit(name):
     return unit + ("/s" if rate else "")
 
 
+def _rate_unit(unit):
+    """The unit of a state's derivative: m -> m/s, m/s -> m/s2."""
+    return unit.replace("/s", "/s2") if "/s" in unit else unit + "/s"
+
+
 def me_description(guid, info, states, outs, speed):
     """modelDescription.xml of the dynamics' ME FMU (value references as in wrdyn_me.c)."""
     from .dynamics_me import ME_ID
     nx = len(states)
-    v = [f'    <ScalarVariable name="speed" valueReference="0" causality="input" '
-         f'variability="continuous" description="running speed [m/s] (0.1-200)">\n'
-         f'      <Real unit="m/s" start="{float(speed)!r}"/>\n    </ScalarVariable>']
-    for k, n in enumerate(states):
-        v.append(f'    <ScalarVariable name="{escape(n)}" valueReference="{k + 1}" causality="local" '
-                 f'variability="continuous" initial="exact" description="state">\n'
-                 f'      <Real unit="{_state_unit(n)}" start="0.0"/>\n    </ScalarVariable>')
-    for k, n in enumerate(states):
-        u = _state_unit(n)
-        du = u + "/s" if "/s" not in u else u.replace("/s", "/s2")
-        v.append(f'    <ScalarVariable name="der({escape(n)})" valueReference="{nx + 1 + k}" '
-                 f'causality="local" variability="continuous">\n'
-                 f'      <Real unit="{du}" derivative="{k + 2}"/>\n    </ScalarVariable>')
-    for k, (n, u, _) in enumerate(outs):
-        ua = f' unit="{u}"' if u != "1" else ""
-        v.append(f'    <ScalarVariable name="{escape(n)}" valueReference="{2 * nx + 1 + k}" '
-                 f'causality="output" variability="continuous">\n'
-                 f'      <Real{ua}/>\n    </ScalarVariable>')
+    v = [real("speed", 0, "input", "continuous", "m/s", "running speed [m/s] (0.1-200)",
+              float(speed))]
+    v += [real(n, k + 1, "local", "continuous", _state_unit(n), "state", 0.0, initial="exact")
+          for k, n in enumerate(states)]
+    v += [real(f"der({n})", nx + 1 + k, "local", "continuous", _rate_unit(_state_unit(n)),
+               f"time derivative of {n}", derivative=k + 2) for k, n in enumerate(states)]
+    v += [real(n, 2 * nx + 1 + k, "output", "continuous", u, "wheel-rail contact record")
+          for k, (n, u, _) in enumerate(outs)]
     units = sorted({_state_unit(n) for n in states} | {u for _, u, _ in outs if u != "1"} | {"m/s"}
-                   | {(_state_unit(n) + "/s") if "/s" not in _state_unit(n)
-                      else _state_unit(n).replace("/s", "/s2") for n in states})
+                   | {_rate_unit(_state_unit(n)) for n in states})
     out_idx = [2 + 2 * nx + k for k in range(len(outs))]
     der_idx = [2 + nx + k for k in range(nx)]
     unk = lambda idx: "\n".join(f'      <Unknown index="{i}"/>' for i in idx)   # noqa: E731
