@@ -46,7 +46,11 @@ import time
 
 import numpy as np
 
-MASS, YAW_INERTIA, KY, KYAW, AXLE_LOAD, MU, SPEED, Y0 = 1250.0, 700.0, 1e6, 5e6, 160e3, 0.3, 30.0, 3e-3
+from wrdyn.dynamics.models import SUSPENDED_WHEELSET as _W
+
+MASS, YAW_INERTIA, KY, KYAW, AXLE_LOAD = (_W[k] for k in ("mass", "yaw_inertia", "ky", "kyaw",
+                                                        "axle_load"))
+MU, SPEED, Y0 = 0.3, 30.0, 3e-3
 INPUTS = ("ws.y", "ws.yaw", "ws.vx", "ws.vy", "ws.vyaw", "ws.omega", "load.left", "load.right")
 OUTPUTS = ("left.Fy", "right.Fy", "left.Mz", "right.Mz", "geo.vroll")
 
@@ -54,9 +58,8 @@ OUTPUTS = ("left.Fy", "right.Fy", "left.Mz", "right.Mz", "geo.vroll")
 def native_model():
     from wrdyn import dynamics as dyn
     from wrdyn.fmu import wheelset_from
-    return dyn.WheelsetModel(wheelset=wheelset_from({}), mass=MASS, yaw_inertia=YAW_INERTIA,
-                             ky=KY, kyaw=KYAW, axle_load=AXLE_LOAD, contact="hertz-fastsim",
-                             mu=MU, geometry="table")
+    return dyn.preset("wheelset", wheelset=wheelset_from({}), contact="hertz-fastsim", mu=MU,
+                      geometry="table")
 
 
 def wheelset_constants(model):

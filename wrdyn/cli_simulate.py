@@ -61,12 +61,8 @@ def add_parser(sub, wheelset_args):
 def build(a):
     from . import dynamics as dyn
     from .cli_common import wheelset
-    if a.preset == "wheelset":
-        m = dyn.WheelsetModel(wheelset=wheelset(a), mass=1250.0, yaw_inertia=700.0, ky=1e6,
-                              kyaw=5e6, axle_load=160e3, contact=a.contact, mu=a.mu,
-                              geometry=a.geometry)
-    else:
-        m = dyn.preset(a.preset, contact=a.contact, geometry=a.geometry, mu=a.mu)
+    m = dyn.preset(a.preset, contact=a.contact, geometry=a.geometry, mu=a.mu,
+                   wheelset=wheelset(a) if a.preset == "wheelset" else None)
     irr = None
     if a.irregularity != "none":
         v = a.speed_kmh / 3.6

@@ -143,13 +143,11 @@ def recorded(name, quick):
     """Positions from a Hertz + FASTSIM simulation (see the module docstring)."""
     from .. import dynamics as dyn
     from ..dynamics.track import Irregularity, Track
-    from ..geometry import Wheelset
-    from .timedomain import WHEELSET
+    from .timedomain import wheelset_model
     step = 0.3 if quick else 0.1
     if name == "tangent-recorded":
         setup = PAIRS["s1002-uic60"]
-        m = dyn.WheelsetModel(wheelset=Wheelset("S1002", "UIC60"), contact="hertz-fastsim",
-                              geometry="table", **WHEELSET)
+        m = wheelset_model()
         v, t_end, p = 30.0, 3.0, ""
         track = Track(irregularity=Irregularity.generate("erri-low", length=200.0, seed=3))
         initial = {"y": 2e-3}
@@ -174,6 +172,12 @@ def recorded(name, quick):
                     f"{len(pos)} recorded positions of {p or 'the wheelset'}")
 
 
+def is_reference_run(strategy):
+    """True when a run scenario's strategy is the always-exact reference run itself (not run
+    twice)."""
+    return strategy.model == "exact" and strategy.gap == "asymmetric" and strategy.dx_mm is None
+
+
 def runs(name, quick, strategies):
     """One case per strategy, and the always-exact reference (key .../ref)."""
     from dataclasses import asdict
@@ -184,9 +188,8 @@ def runs(name, quick, strategies):
         case = dict(kind="run", run=name, t_end=4.0, v_start=80.0, v_end=30.0)
     out = {f"{name}/ref": dict(case, strategy=asdict(Strategy("reference", "exact")))}
     for s in strategies:
-        if s.model == "exact" and s.gap == "asymmetric" and s.dx_mm is None:
-            continue                       # the reference itself
-        out[f"{name}/{s.key}"] = dict(case, strategy=asdict(s))
+        if not is_reference_run(s):
+            out[f"{name}/{s.key}"] = dict(case, strategy=asdict(s))
     return Scenario(name, "run", out, f"one run per strategy, {case['t_end']} s")
 
 

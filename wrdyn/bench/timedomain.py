@@ -23,31 +23,32 @@ from ..dynamics.equations import W_MODEL
 from .strategies import Strategy
 
 _WARM = set()
-WHEELSET = dict(mass=1250.0, yaw_inertia=700.0, ky=1e6, kyaw=5e6, axle_load=160e3, mu=0.3)
 
 
 @lru_cache(maxsize=2)
-def _model():
+def wheelset_model():
+    """The suspended wheelset (``dyn.preset("wheelset")``) on S1002/UIC60, Hertz + FASTSIM on
+    the geometry table, mu 0.3."""
     from .. import dynamics as dyn
     from ..geometry import Wheelset
-    return dyn.WheelsetModel(wheelset=Wheelset("S1002", "UIC60"), contact="hertz-fastsim",
-                             geometry="table", **WHEELSET)
+    return dyn.preset("wheelset", wheelset=Wheelset("S1002", "UIC60"), contact="hertz-fastsim",
+                      geometry="table", mu=0.3)
 
 
 def model_for(strategy):
     dx = 0.0 if strategy.dx_mm is None else strategy.dx_mm * 1e-3
-    return _model().with_contact(strategy.model, gap=strategy.gap, dx=dx,
+    return wheelset_model().with_contact(strategy.model, gap=strategy.gap, dx=dx,
                                  thresholds=strategy.thresholds)
 
 
 def run_case(payload):
-    """Task: {"case": {"kind": "run", "run": "tangent-run" | "critical-speed", "t_end": s},
-    "strategy": Strategy fields} -> {"t", "y" (arrays), "critical" (m/s or None),
+    """Task: {"case": {"kind": "run", "run": "tangent-run" | "critical-speed", "t_end": s,
+    "strategy": Strategy fields}} -> {"t", "y" (arrays), "critical" (m/s or None),
     "cost_s_per_s"}."""
     from .. import dynamics as dyn
     from ..dynamics.analysis import ramp_amplitude
     case = payload["case"]
-    m = model_for(Strategy(**payload["strategy"]))
+    m = model_for(Strategy(**case["strategy"]))
     t_end = case["t_end"]
     warm = (m.assembly.wheelsets[0][W_MODEL], m.dx, m.switch_thresholds)
     if warm not in _WARM:
@@ -66,16 +67,3 @@ def run_case(payload):
     wall = time.perf_counter() - t0
     return {"t": np.asarray(r.t), "y": np.asarray(r["y"]), "critical": crit,
             "cost_s_per_s": wall / t_end}
-
-
-def deviation(run, ref):
-    """Metrics of a run against the exact one: trajectory (max |y - y_ref| / max |y_ref|) and
-    critical (relative critical-speed difference, None if either has none)."""
-    y = np.interp(ref["t"], run["t"], run["y"])
-    scale = float(np.max(np.abs(ref["y"]))) or 1.0
-    out = {"trajectory": float(np.max(np.abs(y - ref["y"])) / scale), "critical": None,
-           "cost_s_per_s": run["cost_s_per_s"]}
-    if run["critical"] is not None and ref["critical"] is not None:
-        out["critical"] = (run["critical"] - ref["critical"]) / ref["critical"]
-        out["critical_m_s"] = run["critical"]
-    return out

@@ -6,15 +6,13 @@ arrays the compiled equations (:mod:`wrdyn.dynamics.equations`) run on. Models a
 data: :func:`wrdyn.dynamics.simulate` compiles nothing per model.
 """
 import json
-import math
 from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 
 from ..errors import WrdynError, check_choice, check_int, check_range
-from .equations import (B_IXX, B_IYY, B_IZZ, B_KIND, B_M, B_WS, B_X, C_PITCH, C_ROLL, C_Y,
-                        C_YAW, C_Z, E_C, E_I, E_J, E_K, E_RA, E_RB, E_XT, KIND_BODY,
+from .equations import (B_IXX, B_IYY, B_IZZ, B_KIND, B_M, B_WS, B_X, E_C, E_I, E_J, E_K, E_RA, E_RB, E_XT, KIND_BODY,
                         KIND_WHEELSET, N_B, N_E, N_W, W_B, W_BODY, W_CONTACT, W_ELASTIC, W_F11,
                         W_F22, W_FREE, W_GAP, W_IYY, W_LAM, W_LOAD, W_MODEL, W_MU, W_R0,
                         W_TORQUE)
@@ -286,12 +284,19 @@ def _secondary(a, P, f, j, Xf, Xb, hb):
                   c=(0, 0, 0, 0, 0, s.get("cyaw_bogie", 0)), x_track=Xf)
 
 
+#: the suspended wheelset of the textbook check on real profiles (the dynamics tests, the
+#: ``wrdyn simulate --preset wheelset`` run, the benchmark's runs, the ME FMU)
+SUSPENDED_WHEELSET = dict(mass=1250.0, yaw_inertia=700.0, ky=1e6, kyaw=5e6, axle_load=160e3)
+
+
 def preset(name, contact="auto", geometry="table", mu=0.3, wheelset=None, gap="asymmetric",
            normal="constraint", axle="driven", fastsim_cells=20):
     """A published vehicle: "manchester-bogie" (one bogie of the Manchester benchmark vehicle
     1 under its share of the car body, which runs at constant speed on the track) or
-    "manchester-vehicle" (car body, two bogies, four wheelsets). Parameters in
-    models/vehicles/manchester_vehicle1.json with their source."""
+    "manchester-vehicle" (car body, two bogies, four wheelsets), parameters in
+    models/vehicles/manchester_vehicle1.json with their source; or "wheelset": the suspended
+    wheelset of the textbook check (:data:`SUSPENDED_WHEELSET`: Wickens' parameters) on
+    ``wheelset`` (default the Manchester vehicle's profiles)."""
     name = check_choice("preset", name, ("manchester-bogie", "manchester-vehicle", "wheelset"))
     from ..geometry import Wheelset
     P = load_parameters("manchester_vehicle1")
@@ -300,6 +305,10 @@ def preset(name, contact="auto", geometry="table", mu=0.3, wheelset=None, gap="a
         wheelset = Wheelset(wp["wheel"], wp["rail"], gauge=wp["gauge"],
                             back_to_back=wp["back_to_back"], nominal_radius=P["wheelset"]["radius"],
                             rail_inclination=wp["rail_inclination"])
+    if name == "wheelset":
+        return WheelsetModel(wheelset=wheelset, contact=contact, geometry=geometry, mu=mu,
+                             gap=gap, normal=normal, axle=axle, fastsim_cells=fastsim_cells,
+                             **SUSPENDED_WHEELSET)
     model = MODELS[check_choice("contact", contact, tuple(MODELS))]
     gapk = GAPS[check_choice("gap", gap, tuple(GAPS))]
     geometry = check_choice("geometry", geometry, ("table", "online"))
@@ -309,8 +318,6 @@ def preset(name, contact="auto", geometry="table", mu=0.3, wheelset=None, gap="a
     load = G_ACC * (mb / 4 + mf / 2 + mw)
     bw, r0 = _wheel_params(wheelset)
     a = Assembly()
-    if name == "wheelset":
-        raise WrdynError("use WheelsetModel for a single wheelset")
     if name == "manchester-bogie":
         f, ws = _add_bogie(a, P, "", 0.0, COORDS, model, gapk, mu, elastic, free, load, bw, r0)
         _secondary(a, P, f, -1, 0.0, 0.0, P["body"]["cg_height"])

@@ -35,12 +35,9 @@ WHEEL_OUT = [("Fx", "N", 0), ("Fy", "N", 1), ("Fz", "N", 2), ("Mx", "N.m", 3), (
 def me_model(name, wheelset):
     """The dynamics model the FMU holds."""
     from .. import dynamics as dyn
-    from ..bench.timedomain import WHEELSET
-    check_choice("model", name, ME_MODELS)
-    if name == "wheelset":
-        return dyn.WheelsetModel(wheelset=wheelset, contact="hertz-fastsim", geometry="table",
-                                 **WHEELSET)
-    return dyn.preset("manchester-bogie", contact="hertz-fastsim", wheelset=wheelset)
+    name = check_choice("model", name, ME_MODELS)
+    return dyn.preset("wheelset" if name == "wheelset" else "manchester-bogie",
+                      contact="hertz-fastsim", geometry="table", mu=0.3, wheelset=wheelset)
 
 
 def me_layout(model, speed=30.0):
