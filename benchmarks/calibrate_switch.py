@@ -25,7 +25,7 @@ from pathlib import Path
 
 import numpy as np
 
-from wrdyn.bench import Engine, Store
+from wrdyn.bench import Store, run_all
 from wrdyn.bench.calibration import TOL, case_list, solve
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -40,12 +40,7 @@ def run(quick=False, workers=None, scheduler=None, resume=False):
     with Store(ROOT / "benchmarks" / "out" / "calibration.sqlite") as store:
         if not resume:
             store.clear(JOB)
-        with Engine(workers, scheduler) as eng:
-            eng.run(JOB, solve, tasks, store, desc="calibration cases")
-        done, errors = store.results(JOB), store.errors(JOB)
-    if errors:
-        raise SystemExit(f"{len(errors)} calibration cases failed: {next(iter(errors.values()))}")
-    return [done[k] for k in tasks]
+        return run_all(JOB, solve, tasks, store, workers, scheduler, desc="calibration cases")
 
 
 def usable(rows):

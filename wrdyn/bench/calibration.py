@@ -48,13 +48,12 @@ def solve(case):
     automatic grid against the exact solver refined 1.75 times, and FASTSIM's own error on
     the point's elliptic gap (its "floor")."""
     from ..contact.point import STEEL, solve_contact
+    from .cases import refined_exact
     name, dy, yaw, k, scale = case
     cg, fn = _geometry(name, dy, yaw)
     p, f = cg.right[k], float(fn[k])
     kw = dict(normal_force=f, creepage=tuple(scale * c for c in p.creepage), mu=MU, material=STEEL)
-    coarse = solve_contact(p, model="exact", gap="asymmetric", **kw)
-    g = coarse.info["grid"]
-    ref = solve_contact(p, model="exact", gap="asymmetric", dx=g["dx"] / 1.75, dy=g["dy"] / 1.75, **kw)
+    coarse, ref = refined_exact(p, **kw)
     hf = solve_contact(p, model="hertz-fastsim", **kw)
     kp = solve_contact(p, model="kp", gap="nonelliptic", **kw)
     ell = solve_contact(p, model="exact", gap="elliptic", **kw)

@@ -22,8 +22,6 @@ import statistics
 import time
 from functools import lru_cache
 
-import numpy as np
-
 from ..contact.wear import usfd_rate
 from .strategies import Strategy
 
@@ -69,7 +67,7 @@ def _bank_gap(a_over_b, n):
 
 
 def point_of(case):
-    """(point, normal force [N], creepage) of a point case."""
+    """(point, normal force [N], creepage, material) of a point case."""
     from ..contact.wheel import normal_forces
     from ..material import Material
     s = case["setup"]
@@ -91,14 +89,24 @@ def _solve_point(case, strategy, p, f, cr, mat):
                  ("point", strategy.model, strategy.gap))
 
 
-def _reference_point(case, p, f, cr, mat):
+REFINE = 1.75
+
+
+def refined_exact(point, **kw):
+    """(coarse, reference): the exact solver on the asymmetric gap on its automatic grid, and
+    again with that grid refined REFINE times (about 49 cells per side); kw as solve_contact's
+    (normal_force, creepage, mu, material)."""
     from ..contact.point import solve_contact
-    kw = dict(normal_force=f, creepage=cr, mu=case["mu"], material=mat, model="exact",
-              gap="asymmetric")
-    t0 = time.perf_counter()
-    coarse = solve_contact(p, **kw)
+    coarse = solve_contact(point, model="exact", gap="asymmetric", **kw)
     g = coarse.info["grid"]
-    ref = solve_contact(p, dx=g["dx"] / 1.75, dy=g["dy"] / 1.75, **kw)
+    ref = solve_contact(point, model="exact", gap="asymmetric", dx=g["dx"] / REFINE,
+                        dy=g["dy"] / REFINE, **kw)
+    return coarse, ref
+
+
+def _reference_point(case, p, f, cr, mat):
+    t0 = time.perf_counter()
+    _, ref = refined_exact(p, normal_force=f, creepage=cr, mu=case["mu"], material=mat)
     return ref, time.perf_counter() - t0
 
 

@@ -124,3 +124,16 @@ class Engine:
         if merge is not None and status == "ok":
             value = merge(key, value)
         store.put(job, key, value, status, error, seconds, where)
+
+
+def run_all(job, fn, tasks, store, workers=None, scheduler=None, progress=True, desc=None):
+    """Compute on a new Engine what ``store`` lacks of ``tasks`` {key: payload}, then return
+    every task's stored value in task order. RuntimeError naming the first failed case when
+    any case failed (for jobs whose every case is needed: the paper, the calibration)."""
+    with Engine(workers, scheduler) as eng:
+        eng.run(job, fn, tasks, store, progress, desc)
+    done, errors = store.results(job), store.errors(job)
+    if errors:
+        key, msg = next(iter(errors.items()))
+        raise RuntimeError(f"{len(errors)} {job} case(s) failed; first {key}: {msg}")
+    return [done[k] for k in tasks]

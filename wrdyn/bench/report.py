@@ -13,6 +13,8 @@ step), ``wall_s_per_simulated_s`` the run's.
 """
 import numpy as np
 
+from .scenarios import is_reference_run
+
 TOL = 2.0          # % of mu N: the switch's accuracy rule
 
 
@@ -24,27 +26,29 @@ def _rel(x, ref):
     return abs(x - ref) / ref * 100.0 if ref > 0 else None
 
 
-def point_stats(scenario, values, strategy):
+def force_error(m, ref, mu):
+    """|(Fx, Fy) - (Fx, Fy)_ref| / (mu Fn_ref) in %."""
+    return float(np.hypot(m["Fx"] - ref["Fx"], m["Fy"] - ref["Fy"]) / (mu * ref["Fn"]) * 100)
+
+
+def point_stats(values, strategy):
     """Statistics of one strategy over one patch/point scenario's stored values."""
     k = strategy.key
     err, area, pmax, wear, cost, models = [], [], [], [], [], {}
-    failed = skipped = 0
+    failed = 0
     wref = [v["ref"]["wear"] for v in values if v.get("ref", {}).get("status") == "ok"]
     wpos = [w for w in wref if w > 0]
     wfloor = 0.01 * float(np.median(wpos)) if wpos else np.inf
     for v in values:
         ref, m = v.get("ref"), v.get(k)
         if m is None:
-            skipped += 1
             continue
         if "error" in m or m["status"] != "ok":
             failed += 1
             continue
         if ref is None or ref["status"] != "ok":
-            skipped += 1
             continue
-        mu = v["mu"]
-        err.append(np.hypot(m["Fx"] - ref["Fx"], m["Fy"] - ref["Fy"]) / (mu * ref["Fn"]) * 100)
+        err.append(force_error(m, ref, v["mu"]))
         for lst, name in ((area, "area"), (pmax, "pmax")):
             e = _rel(m[name], ref[name])
             if e is not None:
@@ -66,18 +70,19 @@ def point_stats(scenario, values, strategy):
 
 
 def run_stats(value, ref):
-    from .timedomain import deviation
-    d = deviation(value, ref)
+    """A run against the exact one: the pointwise lateral deviation |y - y_ref| / max |y_ref|
+    (its max is trajectory_deviation), the critical speed's relative difference when both runs
+    have one, and the cost."""
     y = np.interp(ref["t"], value["t"], value["y"])
-    dev = np.abs(y - ref["y"]) / (float(np.max(np.abs(ref["y"]))) or 1.0) * 100
+    dev = np.abs(y - ref["y"]) / (float(np.max(np.abs(ref["y"]))) or 1.0)
     evals = 4 * ref["t"][-1] / 2e-3
-    out = {"cases": 1, "failed": 0, "p50": _pct(dev, 50), "p95": _pct(dev, 95),
-           "max": float(dev.max()), "trajectory_deviation": d["trajectory"],
+    out = {"cases": 1, "failed": 0, "p50": _pct(100 * dev, 50), "p95": _pct(100 * dev, 95),
+           "max": float(100 * dev.max()), "trajectory_deviation": float(dev.max()),
            "wall_s_per_simulated_s": value["cost_s_per_s"],
            "mean_cost_us": value["cost_s_per_s"] * ref["t"][-1] / evals * 1e6}
-    if d["critical"] is not None:
-        out["critical_speed_deviation"] = d["critical"]
-        out["critical_speed_m_s"] = d["critical_m_s"]
+    if value["critical"] is not None and ref["critical"] is not None:
+        out["critical_speed_deviation"] = (value["critical"] - ref["critical"]) / ref["critical"]
+        out["critical_speed_m_s"] = value["critical"]
     out["critical_speed_reference_m_s"] = ref["critical"]
     return out
 
@@ -94,12 +99,12 @@ def aggregate(scenarios, strategies, stored):
                 key = f"{sc.name}/{s.key}"
                 if key in sc.cases and key in stored:
                     out[s.name][sc.name] = run_stats(stored[key], ref)
-                elif s.model == "exact" and key not in sc.cases:
+                elif is_reference_run(s):
                     out[s.name][sc.name] = run_stats(ref, ref)
             continue
         values = [dict(stored[k], mu=c["mu"]) for k, c in sc.cases.items() if k in stored]
         for s in strategies:
-            st = point_stats(sc.name, values, s)
+            st = point_stats(values, s)
             if st is not None:
                 out[s.name][sc.name] = st
         ex = out.get("exact", {}).get(sc.name)
@@ -196,8 +201,7 @@ def error_map_png(scenario, strategies, stored, path):
         for s in strategies:
             m = v.get(s.key)
             ok = m is not None and "error" not in m and m.get("status") == "ok"
-            row.append(np.hypot(m["Fx"] - ref["Fx"], m["Fy"] - ref["Fy"]) / (c["mu"] * ref["Fn"])
-                       * 100 if ok else np.nan)
+            row.append(force_error(m, ref, c["mu"]) if ok else np.nan)
         xy = (c["dy"] * 1e3, c["yaw"] * 1e3) if c["kind"] == "point" else \
             (max(c["magnitude"], 0.03), c["a_over_b"])
         pts.append((*xy, *row))

@@ -24,7 +24,6 @@ CREATE TABLE IF NOT EXISTS results (
     job TEXT NOT NULL, key TEXT NOT NULL, status TEXT NOT NULL, error TEXT,
     value BLOB, seconds REAL, worker TEXT, finished REAL,
     PRIMARY KEY (job, key));
-CREATE TABLE IF NOT EXISTS meta (key TEXT PRIMARY KEY, value TEXT);
 """
 
 
@@ -53,10 +52,9 @@ class Store:
     def __exit__(self, *exc):
         self.close()
 
-    def done(self, job, with_errors=True):
-        """Keys of the finished cases of ``job`` (errors included unless with_errors=False)."""
-        q = "SELECT key FROM results WHERE job = ?" + ("" if with_errors else " AND status = 'ok'")
-        return {k for (k,) in self._db.execute(q, (job,))}
+    def done(self, job):
+        """Keys of the finished cases of ``job``, those that failed included."""
+        return {k for (k,) in self._db.execute("SELECT key FROM results WHERE job = ?", (job,))}
 
     def put(self, job, key, value=None, status="ok", error=None, seconds=0.0, worker=""):
         """Record one finished case (one transaction); a key already there is replaced."""
@@ -89,11 +87,3 @@ class Store:
     def forget_errors(self, job):
         with self._db:
             self._db.execute("DELETE FROM results WHERE job = ? AND status = 'error'", (job,))
-
-    def set_meta(self, key, value):
-        with self._db:
-            self._db.execute("INSERT OR REPLACE INTO meta VALUES (?, ?)", (key, str(value)))
-
-    def meta(self, key, default=None):
-        row = self._db.execute("SELECT value FROM meta WHERE key = ?", (key,)).fetchone()
-        return default if row is None else row[0]

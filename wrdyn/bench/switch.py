@@ -38,7 +38,7 @@ def _tasks(scenarios, strategies, stored):
         for key, case in sc.cases.items():
             if sc.kind == "run":
                 if key not in stored:
-                    tasks[key] = {"case": case, "strategy": case["strategy"]}
+                    tasks[key] = {"case": case}
                 continue
             have = stored.get(key, {})
             missing = [asdict(s) for s in strategies if s.key not in have and

@@ -24,25 +24,15 @@ def compute(reduced=False, workers=None, dx=None, progress=True, store=None, sch
     ``workers`` processes, default one per core; 0 = in this process; ``scheduler`` a running
     cluster). With a ``store`` (wrdyn.bench.Store) every finished case is kept there and only
     the cases it lacks are computed. Returns the results in case order."""
-    from ..bench import Engine, Store
+    from ..bench import Store, run_all
     todo = [(c, dx) for c in C.case_list(reduced)]
     # the expensive cases first, so that the workers end evenly
     todo.sort(key=lambda a: a[0]["kind"] not in ("tangential", "curve_xi", "curve_phi"))
     tasks = {_key(*a): a for a in todo}
-    own = store is None
-    store = Store(":memory:") if own else store
-    try:
-        with Engine(workers, scheduler) as eng:
-            eng.run(JOB, _solve, tasks, store, progress, "paper cases")
-        done = store.results(JOB)
-        errors = store.errors(JOB)
-    finally:
-        if own:
-            store.close()
-    if errors:
-        key, msg = next(iter(errors.items()))
-        raise RuntimeError(f"{len(errors)} paper case(s) failed; first {key}: {msg}")
-    return [done[k] for k in tasks]
+    if store is not None:
+        return run_all(JOB, _solve, tasks, store, workers, scheduler, progress, "paper cases")
+    with Store(":memory:") as own:
+        return run_all(JOB, _solve, tasks, own, workers, scheduler, progress, "paper cases")
 
 
 def _normal_row(r):
