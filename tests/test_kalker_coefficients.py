@@ -63,3 +63,9 @@ def test_bad_input():
         kalker_coefficients(0.0, 0.25)
     with pytest.raises(wrdyn.WrdynError, match="nu"):
         kalker_coefficients(1.0, 0.7)
+    # beyond the semi-axes' ratio (wrdyn.limits): no finite answer (1e300 gave (0, 0, nan))
+    for r in (1e300, 1e-300, 1.01e6, 0.99e-6):
+        with pytest.raises(wrdyn.WrdynError, match=r"a_over_b must be in \[1e-06, 1e\+06\]"):
+            kalker_coefficients(r, 0.28)
+    for r in (1e6, 1e-6):
+        assert np.isfinite(kalker_coefficients(r, 0.28)).all() and min(kalker_coefficients(r, 0.28)) > 0

@@ -5,6 +5,7 @@ The hypothesis profile "ci" (the default, tests/conftest.py) throws 1000 broken 
 entry point; ``pytest --hypothesis-profile=long`` throws 20000. docs/reliability.md reports the
 figures.
 """
+import dataclasses
 import math
 import warnings
 
@@ -13,7 +14,7 @@ import pytest
 from hypothesis import given, strategies as st
 
 import wrdyn
-from wrdyn import WrdynError
+from wrdyn import WrdynError, limits as L
 from wrdyn.contact import fastsim, hertz, kalker_coefficients, solve_patch
 from wrdyn.fmu import evaluate
 
@@ -41,67 +42,183 @@ def broken_kwargs(good):
         lambda changes: {**good, **dict(changes)})
 
 
-def finite_result(r):
-    """Every number a result carries is finite (or the result says why not)."""
+def numeric_leaves(r, path="result", seen=None):
+    """(path, value) of every number a result carries: tuple and list items, dict values,
+    dataclass fields and the public attributes of wrdyn objects, nested; numeric arrays are
+    leaves, object arrays are walked."""
+    seen = set() if seen is None else seen
+    if isinstance(r, (bool, np.bool_, str, bytes)) or r is None:
+        return
+    if isinstance(r, (int, float, complex, np.number)):
+        yield path, r
+        return
+    if id(r) in seen:
+        return
+    seen.add(id(r))
+    if isinstance(r, np.ndarray):
+        if r.dtype == object:
+            for k, v in enumerate(r.flat):
+                yield from numeric_leaves(v, f"{path}.flat[{k}]", seen)
+        elif r.dtype.kind in "iufc":
+            yield path, r
+        return
     if isinstance(r, dict):
-        vals = [v for v in r.values() if isinstance(v, float)]
-        return all(math.isfinite(v) for v in vals)
-    for name in ("Fn", "Fx", "Fy", "Mz", "penetration", "area", "pmax", "a", "b", "p0"):
-        v = getattr(r, name, None)
-        if v is not None and not math.isfinite(v):
-            return False
-    return True
+        items = ((f"{path}[{k!r}]", v) for k, v in r.items())
+    elif isinstance(r, (list, tuple)):
+        items = ((f"{path}[{k}]", v) for k, v in enumerate(r))
+    elif dataclasses.is_dataclass(r):
+        items = ((f"{path}.{f.name}", getattr(r, f.name)) for f in dataclasses.fields(r)
+                 if not f.name.startswith("_"))
+    elif type(r).__module__.startswith("wrdyn") and hasattr(r, "__dict__"):
+        items = ((f"{path}.{k}", v) for k, v in vars(r).items() if not k.startswith("_"))
+    else:
+        return                                    # functions, modules, compiled dispatchers
+    for p, v in items:
+        yield from numeric_leaves(v, p, seen)
 
 
-def call(fn, kwargs):
-    """fn(**kwargs) must return a finite result or raise WrdynError; no other exception and no
-    warning."""
+def non_finite(r):
+    """Paths of the numeric leaves of ``r`` that hold a NaN or an infinity."""
+    return [p for p, v in numeric_leaves(r) if not np.isfinite(v).all()]
+
+
+def call(fn, kwargs, valid=None, good=None):
+    """fn(**kwargs) must return a result whose every number is finite, or raise WrdynError; no
+    other exception and no warning. ``valid`` maps each argument to a predicate of its
+    documented range (wrdyn/limits.py, docs/reliability.md): an argument changed from ``good``
+    to a value outside it must raise a WrdynError, and any WrdynError must name one of the
+    changed arguments."""
+    changed = [k for k, v in kwargs.items() if good is not None and v is not good[k]]
+    bad = [k for k in changed if not valid[k](kwargs[k])]
     with warnings.catch_warnings():
         warnings.simplefilter("error")
         try:
             r = fn(**kwargs)
         except WrdynError as e:
             assert str(e)
+            assert not changed or any(k in str(e) for k in changed), (str(e), changed)
             return None
-    assert finite_result(r), kwargs
+    assert not bad, f"{bad} out of the documented range but no WrdynError: {kwargs}"
+    nf = non_finite(r)
+    assert not nf, (nf, kwargs)
     return r
 
 
+# the documented ranges, as predicates of one argument's value
+def real(lo, hi, lo_open=False, none=False):
+    def ok(v):
+        if v is None:
+            return none
+        if isinstance(v, (bool, np.bool_)) or not isinstance(v, (int, float, np.integer,
+                                                                 np.floating)):
+            return False
+        v = float(v)
+        return math.isfinite(v) and (lo < v if lo_open else lo <= v) and v <= hi
+    return ok
+
+
+def reals(lo, hi):
+    """An array-like of numbers within [lo, hi] (dy, yaw and loads of a batch)."""
+    def ok(v):
+        if isinstance(v, (str, bytes, dict)) or v is None:
+            return False
+        try:
+            x = np.asarray(v, dtype=float)
+        except (TypeError, ValueError):
+            return False
+        return x.size > 0 and bool(np.isfinite(x).all() and (x >= lo).all() and (x <= hi).all())
+    return ok
+
+
+def creepage_ok(none=False):
+    def ok(v):
+        if v is None:
+            return none
+        if isinstance(v, (str, bytes, dict)):
+            return False
+        try:
+            xi, eta, phi = v
+        except (TypeError, ValueError):
+            return False
+        return (real(-L.CREEPAGE_MAX, L.CREEPAGE_MAX)(xi)
+                and real(-L.CREEPAGE_MAX, L.CREEPAGE_MAX)(eta)
+                and real(-L.SPIN_MAX, L.SPIN_MAX)(phi))
+    return ok
+
+
+def never(v):
+    """Names, materials, profiles and gap arrays: no broken value is a valid one."""
+    return False
+
+
+FORCE = real(L.FORCE_MIN, L.FORCE_MAX)
+MU_ = real(L.MU_MIN, L.MU_MAX)
+STEP = real(L.GRID_STEP_MIN, L.GRID_STEP_MAX)
+CURV = real(L.CURVATURE_MIN, L.CURVATURE_MAX)
+AXIS = real(L.SEMI_AXIS_MIN, L.SEMI_AXIS_MAX)
+RATE = real(-L.RATE_MAX, L.RATE_MAX)
+VEL = real(-L.SPEED_MAX, L.SPEED_MAX)
+SPEED = real(0.0, L.SPEED_MAX, lo_open=True)
+GAUGE = real(L.GAUGE_MIN, L.GAUGE_MAX)
+
+# name: (call, a working set of arguments, the range of each argument)
 ENTRY_POINTS = {
     "solve_contact": (lambda **k: wrdyn.solve_contact(POINT, **k),
                       dict(normal_force=80e3, creepage=(1e-3, 0.0, 0.1), mu=0.3, material=MAT,
-                           model="hertz-fastsim", gap="asymmetric")),
+                           model="hertz-fastsim", gap="asymmetric"),
+                      dict(normal_force=FORCE, creepage=creepage_ok(none=True), mu=MU_,
+                           material=never, model=never, gap=never)),
     "solve_patch": (lambda **k: solve_patch(**k),
                     dict(gap=GAP, dx=4e-4, dy=4e-4, material=MAT, normal_force=80e3,
-                         creepage=(1e-3, 0.0, 0.1), mu=0.3, model="hertz-fastsim")),
+                         creepage=(1e-3, 0.0, 0.1), mu=0.3, model="hertz-fastsim"),
+                    dict(gap=never, dx=STEP, dy=STEP, material=never, normal_force=FORCE,
+                         creepage=creepage_ok(), mu=MU_, model=never)),
     "Wheelset": (lambda **k: wrdyn.Wheelset(**k),
                  dict(wheel="S1002", rail="UIC60", gauge=1.435, back_to_back=1.36,
-                      nominal_radius=0.46, rail_inclination=0.025, gauge_height=0.014)),
-    "contact_geometry": (lambda **k: WS.contact_geometry(**k), dict(dy=0.001, yaw=0.002)),
+                      nominal_radius=0.46, rail_inclination=0.025, gauge_height=0.014),
+                 dict(wheel=never, rail=never, gauge=GAUGE, back_to_back=GAUGE,
+                      nominal_radius=real(L.RADIUS_MIN, L.RADIUS_MAX),
+                      rail_inclination=real(-L.INCLINATION_MAX, L.INCLINATION_MAX),
+                      gauge_height=real(0.0, L.GAUGE_HEIGHT_MAX))),
+    "contact_geometry": (lambda **k: WS.contact_geometry(**k), dict(dy=0.001, yaw=0.002),
+                         dict(dy=real(-L.DY_MAX, L.DY_MAX), yaw=real(-L.YAW_MAX, L.YAW_MAX))),
     "creepages": (lambda **k: CG.creepages(**k),
-                  dict(vx=30.0, omega=65.0, vy=0.0, yaw_rate=0.0, vz=0.0, roll_rate=0.0)),
+                  dict(vx=30.0, omega=65.0, vy=0.0, yaw_rate=0.0, vz=0.0, roll_rate=0.0),
+                  dict(vx=SPEED, omega=real(-L.RATE_MAX, L.RATE_MAX, none=True), vy=VEL,
+                       yaw_rate=RATE, vz=VEL, roll_rate=RATE)),
     "solve_wheel": (lambda **k: wrdyn.solve_wheel(CG, **k),
-                    dict(side="right", vertical_load=80e3, mu=0.3, model="hertz-fastsim")),
+                    dict(side="right", vertical_load=80e3, mu=0.3, model="hertz-fastsim"),
+                    dict(side=never, vertical_load=FORCE, mu=MU_, model=never)),
     "solve_contacts": (lambda **k: wrdyn.solve_contacts(WS, **k),
                        dict(dy=[0.0, 0.001], yaw=0.0, vertical_load=80e3,
-                            models=("hertz-fastsim",), vx=30.0, mu=0.3)),
-    "Material": (lambda **k: wrdyn.Material(**k), dict(E=206e9, nu=0.28)),
-    "hertz": (lambda **k: hertz(**k), dict(A=1.0, B=0.5, normal_force=80e3, material=MAT)),
-    "kalker_coefficients": (lambda **k: kalker_coefficients(**k), dict(a_over_b=1.2, nu=0.28)),
+                            models=("hertz-fastsim",), vx=30.0, mu=0.3),
+                       dict(dy=reals(-L.DY_MAX, L.DY_MAX), yaw=reals(-L.YAW_MAX, L.YAW_MAX),
+                            vertical_load=reals(L.FORCE_MIN, L.FORCE_MAX), models=never,
+                            vx=SPEED, mu=MU_)),
+    "Material": (lambda **k: wrdyn.Material(**k), dict(E=206e9, nu=0.28),
+                 dict(E=real(L.MODULUS_MIN, L.MODULUS_MAX), nu=real(0.0, 0.5 - 1e-12))),
+    "hertz": (lambda **k: hertz(**k), dict(A=1.0, B=0.5, normal_force=80e3, material=MAT),
+              dict(A=CURV, B=CURV, normal_force=FORCE, material=never)),
+    "kalker_coefficients": (lambda **k: kalker_coefficients(**k), dict(a_over_b=1.2, nu=0.28),
+                            dict(a_over_b=real(L.AXIS_RATIO_MIN, L.AXIS_RATIO_MAX),
+                                 nu=real(0.0, 0.5))),
     "fastsim": (lambda **k: fastsim(**k),
                 dict(a=6e-3, b=4e-3, normal_force=80e3, creepage=(1e-3, 0, 0), mu=0.3,
-                     material=MAT)),
+                     material=MAT),
+                dict(a=AXIS, b=AXIS, normal_force=FORCE, creepage=creepage_ok(), mu=MU_,
+                     material=never)),
 }
 
 
 @pytest.mark.parametrize("name", sorted(ENTRY_POINTS))
 def test_broken_arguments_get_a_wrdyn_error(name):
-    fn, good = ENTRY_POINTS[name]
-    call(fn, good)                               # the unbroken call works
+    fn, good, valid = ENTRY_POINTS[name]
+    r = call(fn, good)                           # the unbroken call works
+    assert r is not None and len(list(numeric_leaves(r))) > 0
 
     @given(broken_kwargs(good))
     def check(kwargs):
-        call(fn, kwargs)
+        call(fn, kwargs, valid, good)
     check()
 
 

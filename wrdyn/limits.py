@@ -15,6 +15,7 @@ SPIN_MAX = 1e4           # |phi| [1/m]
 GRID_STEP_MIN, GRID_STEP_MAX = 1e-7, 0.05   # m: dx, dy of contact grids
 CURVATURE_MIN, CURVATURE_MAX = 1e-9, 1e7   # 1/m: A, B of a gap
 SEMI_AXIS_MIN, SEMI_AXIS_MAX = 1e-6, 1.0    # m
+AXIS_RATIO_MIN, AXIS_RATIO_MAX = 1e-6, 1e6  # a/b of an ellipse: the semi-axes' range
 SPEED_MAX = 1e3          # m/s: |vx| (> 0), |vy|, |vz|
 RATE_MAX = 1e4           # rad/s: |omega|, yaw and roll rates
 MODULUS_MIN, MODULUS_MAX = 1e6, 1e13       # Pa: E, G

@@ -15,7 +15,8 @@ from functools import lru_cache
 
 import numpy as np
 
-from ..errors import WrdynError, check_finite, check_positive
+from .. import limits
+from ..errors import WrdynError, check_finite, check_range
 from ..kernels import kernel
 from ..profiles.standard import models_dir
 
@@ -98,8 +99,14 @@ def kalker_cij(a_over_b, nu, g_axis, vals, out3):
 
 
 def kalker_coefficients(a_over_b, nu):
-    """(C11, C22, C23) of Kalker's linear theory for a/b [-] and Poisson's ratio nu [-]."""
-    r = check_positive("a_over_b", a_over_b)
+    """(C11, C22, C23) of Kalker's linear theory for a/b [-] in [1e-6, 1e6] (the ratio of the
+    documented semi-axis range, wrdyn.limits) and Poisson's ratio nu in [0, 0.5].
+
+    Outside that ratio there is no finite answer to give: as a/b -> infinity C11 and C22 grow
+    like a/b / ln(a/b) and C23 like (a/b)^1.5 / ln(a/b) (Kalker's asymptotes), and the
+    asymptotes' own arithmetic (g^2, g^1.5 for g = b/a) underflows long before the
+    coefficients overflow; a/b = 1e300 gave (0, 0, nan)."""
+    r = check_range("a_over_b", a_over_b, limits.AXIS_RATIO_MIN, limits.AXIS_RATIO_MAX)
     nu = check_finite("nu", nu)
     if not 0.0 <= nu <= 0.5:
         raise WrdynError(f"nu must be in [0, 0.5], got {nu!r}")

@@ -111,8 +111,8 @@ def _cached_workspace(nx_max, ny_max):
     return ws, g, v, np.zeros((pk.NGRID, n)), np.zeros((pk.NGRID, n))
 
 
-def check_model(model):
-    return MODELS[check_choice("model", model, MODELS)]
+def check_model(model, name="model"):
+    return MODELS[check_choice(name, model, MODELS)]
 
 
 def check_gap_kind(gap):

@@ -88,13 +88,30 @@ def solve_wheel(cg, side, vertical_load, creepage=None, mu=0.3, material=STEEL, 
     return WheelContact(side, list(pts), results, force, moment, float(vertical_load))
 
 
+def _numbers(name, value, unit):
+    """``value`` as a float array if it is a number or an array-like of numbers, else
+    WrdynError naming it. Text is not a number: numpy would parse "1.5" and b"1" as floats."""
+    msg = f"{name} must be a number or a sequence of numbers [{unit}], got {value!r}"
+    if isinstance(value, (str, bytes)):
+        raise WrdynError(msg)
+    try:
+        raw = np.asarray(value)
+    except (TypeError, ValueError):
+        raise WrdynError(msg) from None
+    if raw.dtype.kind == "O" and all(isinstance(x, (int, float, np.integer, np.floating))
+                                     and not isinstance(x, (bool, np.bool_)) for x in raw.flat):
+        pass                                  # e.g. a Python int beyond int64
+    elif raw.dtype.kind not in "iuf":
+        raise WrdynError(msg)
+    try:
+        return raw.astype(float)
+    except (TypeError, ValueError, OverflowError):
+        raise WrdynError(msg) from None
+
+
 def _real_array(name, value, bound, unit):
     """A 1-D float array of finite values within +-bound, or WrdynError naming it."""
-    try:
-        a = np.atleast_1d(np.asarray(value, dtype=float))
-    except (TypeError, ValueError):
-        raise WrdynError(f"{name} must be a number or a sequence of numbers [{unit}], got "
-                         f"{value!r}") from None
+    a = np.atleast_1d(_numbers(name, value, unit))
     if a.ndim != 1 or a.size == 0:
         raise WrdynError(f"{name} must be a number or a 1-D sequence [{unit}], got shape {a.shape}")
     bad = ~(np.isfinite(a) & (np.abs(a) <= bound))
@@ -133,8 +150,8 @@ def solve_contacts(wheelset, dy, yaw=0.0, vertical_load=83.3e3, models=("auto",)
     dys, yaws = np.ascontiguousarray(dys), np.ascontiguousarray(yaws)
     n = dys.shape[0]
     try:
-        loads = np.broadcast_to(np.asarray(vertical_load, dtype=float), (n, 2)).copy()
-    except (TypeError, ValueError):
+        loads = np.broadcast_to(_numbers("vertical_load", vertical_load, "N"), (n, 2)).copy()
+    except ValueError:
         raise WrdynError(f"vertical_load must be a scalar or [n, 2] of numbers [N], got "
                          f"{vertical_load!r}") from None
     if not (np.isfinite(loads).all() and (loads >= limits.FORCE_MIN).all()
@@ -143,7 +160,8 @@ def solve_contacts(wheelset, dy, yaw=0.0, vertical_load=83.3e3, models=("auto",)
                          f"N, got {vertical_load!r}")
     if isinstance(models, str) or not hasattr(models, "__iter__"):
         raise WrdynError(f"models must be a sequence of model names, got {models!r}")
-    codes = np.array([check_model(m) for m in models], dtype=np.int64)
+    codes = np.array([check_model(m, f"models[{k}]") for k, m in enumerate(models)],
+                     dtype=np.int64)
     kind = check_gap_kind(gap)
     mu = limits.friction(mu)
     vx = limits.speed("vx", vx)
