@@ -1,6 +1,7 @@
 """Shared fixtures: the ../shared reference data (skipped with a reason when absent)."""
 from pathlib import Path
 
+import numpy as np
 import pytest
 from hypothesis import HealthCheck, settings
 
@@ -19,6 +20,24 @@ PROFILES = SHARED / "profiles"
 def ellipse(a_over_b, c=6e-3):
     """Semi-axes (a, b) [m] of an ellipse with a / b = a_over_b and sqrt(a b) = c."""
     return c * a_over_b ** 0.5, c / a_over_b ** 0.5
+
+
+# Kalker's creepage and spin coefficients, literal values of Kalker 1990, "Three-Dimensional
+# Elastic Bodies in Rolling Contact", Appendix E, Table E.3 (also ../shared/reference/
+# kalker_cij.txt; tests/test_fastsim.py checks them against it): a/b -> (C11, C22, C23), each
+# at nu = 0, 0.25, 0.5. Taken here, not from the package's lookup, so that a wrong lookup
+# (a/b for b/a, a wrong row or nu) fails the tests that use them.
+KALKER_E3 = {0.5: ((2.88, 3.62, 4.83), (2.88, 3.01, 3.14), (0.827, 0.929, 1.07)),   # g = a/b
+             1.0: ((3.40, 4.12, 5.20), (3.40, 3.67, 3.98), (1.33, 1.47, 1.63)),
+             2.0: ((4.37, 5.10, 6.11), (4.37, 4.90, 5.56), (2.35, 2.62, 2.96))}    # g = b/a
+
+
+def kalker_e3(a_over_b, nu):
+    """(C11, C22, C23) of Table E.3 at a tabulated a/b; in nu quadratic through 0, 0.25, 0.5
+    on 1/C, as Kalker recommends (the table's own note)."""
+    nodes = (0.0, 0.25, 0.5)
+    w = [np.prod([(nu - m) / (n - m) for m in nodes if m != n]) for n in nodes]
+    return tuple(1.0 / sum(wk / ck for wk, ck in zip(w, row)) for row in KALKER_E3[a_over_b])
 
 
 def shared_file(name):

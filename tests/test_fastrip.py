@@ -6,10 +6,9 @@ import pytest
 from scipy.integrate import quad
 
 import wrdyn
-from wrdyn import reference
 from wrdyn.contact import fastrip, fastsim, solve_ellipse, solve_patch
 from wrdyn.contact.bank import bank_gap
-from conftest import ellipse
+from conftest import ellipse, kalker_e3
 
 MAT = wrdyn.Material(E=206e9, nu=0.28)
 N, MU = 83.3e3, 0.5
@@ -46,8 +45,7 @@ def test_pure_longitudinal_converges_to_strip_theory():
     """Pure xi: every strip carries Carter's solution; the discrete patch converges to the
     integral of Carter's strip forces (the slide fraction kappa_y grows toward the edges)."""
     a, b = ellipse(0.5)
-    r0 = fastrip(a, b, N, (1e-6, 0, 0), MU, MAT, 20, 20)
-    c11 = r0.info["C"][0]
+    c11 = kalker_e3(0.5, MAT.nu)[0]             # Kalker's Table E.3, not the model's lookup
     xi_s = MU * N / (MAT.G * a * b * c11)
     for u in (0.3, 1.0, 1.8):
         exact = strip_theory_force(a, b, u)
@@ -60,7 +58,7 @@ def test_pure_longitudinal_converges_to_strip_theory():
 def test_stick_zone_is_carter_on_a_strip():
     """Pure xi, the central strip: adhesion at the leading edge over 2 (1 - kappa) a."""
     a, b = ellipse(0.5)
-    c11 = fastrip(a, b, N, (1e-6, 0, 0), MU, MAT, 20, 20).info["C"][0]
+    c11 = kalker_e3(0.5, MAT.nu)[0]             # Kalker's Table E.3, not the model's lookup
     xi_s = MU * N / (MAT.G * a * b * c11)
     n = 80
     r = fastrip(a, b, N, (0.5 * xi_s, 0, 0), MU, MAT, n, 41)
@@ -118,7 +116,7 @@ def test_slope_reduction():
     # small creepage: eps -> 0, k -> k0: the creep coefficient is k0 times Kalker's
     lin = solve_ellipse(a, b, N, (1e-7, 0, 0), MU, MAT, "fastsim-slope", 20, 20,
                         slope=(0.6, 0.4, 0.5))
-    fx, _ = reference.kalker_linear(MAT.G, a, b, lin.info["C"], (1e-7, 0, 0))
+    fx = -MAT.G * a * b * kalker_e3(1.0, MAT.nu)[0] * 1e-7     # Kalker's linear theory, Table E.3
     assert lin.Fx == pytest.approx(0.6 * fx, rel=0.01)
 
 
@@ -128,7 +126,8 @@ def test_blend_follows_the_exact_curve_out_of_sample():
     FaStrip's strip theory is within 0.6 %."""
     gap, dx, dy, h = bank_gap(0.5, 32)
     mat = wrdyn.Material(G=82e9, nu=0.28)
-    c11 = fastsim(h.a, h.b, 82e3, (1e-7, 0, 0), 0.3, mat).info["C"][0]
+    assert h.a / h.b == pytest.approx(0.5, rel=1e-6)
+    c11 = kalker_e3(0.5, mat.nu)[0]             # Kalker's Table E.3, not the model's lookup
     xi_s = 0.3 * 82e3 / (mat.G * h.a * h.b * c11)
     for u in (0.9, 1.5):
         cr = (u * xi_s, 0, 0)

@@ -5,23 +5,41 @@ import pytest
 import wrdyn
 from wrdyn import reference
 from wrdyn.contact import fastsim, hertz, solve_ellipse
-from conftest import ellipse
+from conftest import KALKER_E3, SHARED, ellipse, kalker_e3
 
 MAT = wrdyn.Material(E=206e9, nu=0.28)
 N, MU = 83.3e3, 0.5
+
+
+def test_table_literals_match_the_shared_reference():
+    ref = SHARED / "reference" / "kalker_cij.txt"
+    if not ref.is_file():
+        pytest.skip(f"{ref} is absent (the ../shared folder is not beside this checkout)")
+    rows = [[float(v) for v in ln.split("#")[0].split()] for ln in ref.read_text().splitlines()
+            if len(ln.split("#")[0].split()) == 10]
+    part1, part2 = rows[:10], rows[10:]
+    got = {0.5: next(r for r in part1 if r[0] == 0.5), 1.0: part1[-1],
+           2.0: next(r for r in part2 if r[0] == 0.5)}
+    for k, row in got.items():
+        assert tuple(row[1:]) == sum(KALKER_E3[k], ()), k
 
 
 @pytest.mark.parametrize("model", ["fastsim", "fastrip"])
 @pytest.mark.parametrize("a_over_b", [0.5, 1.0, 2.0])
 @pytest.mark.parametrize("creepage", [(1e-6, 0, 0), (0, 1e-6, 0), (0, 0, 1e-5)])
 def test_small_creepage_gives_kalker_linear_theory(model, a_over_b, creepage):
-    """FASTSIM and the FaStrip-type strip theory reproduce Kalker's linear theory."""
+    """FASTSIM and the FaStrip-type strip theory reproduce Kalker's linear theory
+    Fx = -G c^2 C11 xi, Fy = -G c^2 C22 eta - G c^3 C23 phi with Table E.3's coefficients."""
     a, b = ellipse(a_over_b)
     r = solve_ellipse(a, b, N, creepage, MU, MAT, model, 20, 20)
-    fx, fy = reference.kalker_linear(MAT.G, a, b, r.info["C"], creepage)
+    c11, c22, c23 = kalker_e3(a_over_b, MAT.nu)
+    c = np.sqrt(a * b)
+    xi, eta, phi = creepage
+    fx, fy = -MAT.G * c ** 2 * c11 * xi, -MAT.G * c ** 2 * c22 * eta - MAT.G * c ** 3 * c23 * phi
     assert r.stick.all()
-    assert r.Fx == pytest.approx(fx, rel=0.01, abs=1e-9 * N)
-    assert r.Fy == pytest.approx(fy, rel=0.01, abs=1e-9 * N)
+    # measured on 20 x 20: within 0.15 % (FASTSIM), 0.34 % (FaStrip) of the table's values
+    assert r.Fx == pytest.approx(fx, rel=0.007, abs=1e-9 * N)
+    assert r.Fy == pytest.approx(fy, rel=0.007, abs=1e-9 * N)
 
 
 @pytest.mark.parametrize("bound", ["parabolic", "elliptic"])
