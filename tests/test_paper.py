@@ -40,9 +40,20 @@ def test_schema_and_numbers(run):
     # the prescribed load is carried (the exact solver's load equation)
     at_load = [r for r in s["normal"] if abs(r["Fn_n"] - 83.3e3) < 1.0]
     assert len(at_load) >= len(s["normal"]) // 2
-    # Hertz-like tread patch at dy = -2 mm: ~100-130 mm2 at ~1.1-1.2 GPa (cf. Hertz on A, B)
-    r = next(r for r in s["normal"] if r["dy_mm"] == -2 and r["gap"] == "elliptic")
-    assert 90 < r["area_mm2"] < 140 and 1000 < r["pmax_mpa"] < 1300
+    # the elliptic gap is Hertz's problem: against Hertz on the point's curvatures A, B.
+    # Measured: area +3.2 % (dy -2 mm), +4.0 % (6 mm) (the grid counts whole cells at the
+    # edge); pmax 0.02 %, 0.11 %; penetration 0.05 %, 0.13 %
+    import wrdyn
+    from wrdyn.paper import cases
+    mat = wrdyn.Material(E=206e9, nu=0.28)
+    for dy in (-2, 6):
+        p = cases.wheelset().contact_geometry(dy * 1e-3, 0.0).main("right")
+        h = wrdyn.contact.hertz(p.A, p.B, 83.3e3, mat)
+        r = next(r for r in s["normal"] if r["dy_mm"] == dy and r["gap"] == "elliptic"
+                 and abs(r["Fn_n"] - 83.3e3) < 1.0)
+        assert r["area_mm2"] == pytest.approx(h.area * 1e6, rel=0.05), dy
+        assert r["pmax_mpa"] == pytest.approx(h.p0 / 1e6, rel=0.0025), dy
+        assert r["penetration_um"] == pytest.approx(h.penetration * 1e6, rel=0.0025), dy
     # yaw 25 mrad saturates the lateral creep force: |F| = mu Fn (full slip)
     full = [t for t in s["tangential"] if t["case"] == "tangential" and t["yaw_mrad"] == 25.0]
     assert full and all(abs(np.hypot(t["Fx_n"], t["Fy_n"]) / (0.5 * t["Fn_n"]) - 1) < 0.02
@@ -50,18 +61,37 @@ def test_schema_and_numbers(run):
     assert all(w["max_depth_m"] > 0 for w in s["wear"])
 
 
+# The verdict of every claim of the seed paper (An et al. 2019) in the reduced run, pinned: a
+# change in any of them must be a visible decision (edit this table and say why in the
+# commit). None: the reduced run lacks the cases. False: wrdyn's numbers do not bear the claim
+# out under the test written beside it in wrdyn/paper/conclusions.py.
+VERDICTS = [
+    ("(1) For tread / rail-top contact", True),    # tread 0.8 %, dy 6 mm 8.4 %
+    ("(2) The yaw angle matters", True),
+    ("(3) The slip along the running direction", False),  # dy +6 / 0 mrad: 14.5 % > 10 %
+    ("(4) The elliptic gap gives", True),
+    ("(5) The nonelliptic gap agrees", False),     # wear difference at dy 6 / 25 mrad 0.0 %
+    ("(3.1) With growing lateral shift", True),
+    ("(3.1.1) dy = -2 mm", False),                 # asymmetric 25 mrad length 12.79 of 13.50 mm
+    ("(3.1.1) dy = 0:", None),
+    ("(3.1.1) dy = 3 mm", None),
+    ("(3.1.1) dy = 6 mm", False),                  # one pressure peak at x = 0, not two
+    ("(3.1.2) Penetration-force curves", None),
+]
+
+
 def test_conclusions_are_judged(run):
     _, s = run
     cl = s["conclusions"]
-    assert len(cl) >= 5 + 5
-    for n, c in enumerate(cl[:5], start=1):
-        assert c["claim"].startswith(f"({n})")
     for c in cl:
         assert set(c) == {"claim", "holds", "evidence"}
         assert c["holds"] in (True, False, None) and c["evidence"]
+    assert [c["claim"][:len(k)] for c, (k, _) in zip(cl, VERDICTS)] == [k for k, _ in VERDICTS]
+    got = [(k, c["holds"]) for c, (k, _) in zip(cl, VERDICTS)]
+    assert got == VERDICTS and len(cl) == len(VERDICTS), [
+        (k, c["holds"], c["evidence"]) for c, (k, v) in zip(cl, VERDICTS) if c["holds"] != v]
     judged = [c for c in cl if c["holds"] is not None]
-    assert len(judged) >= 6                    # the reduced run still judges most claims
-    assert any("%" in c["evidence"] for c in judged)
+    assert all("%" in c["evidence"] or "mm" in c["evidence"] for c in judged)
 
 
 def test_resume_keeps_the_finished_cases(run):
