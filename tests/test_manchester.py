@@ -32,10 +32,37 @@ def test_targets_where_the_contact_is_well_defined(rows):
     assert s["force"] < 0.03                # of mu N
 
 
+# Case 14 (dy 6.5 mm): wrdyn's contact angles against CONTACT's DELTCP(TR) (printed to 1e-4
+# rad). Tolerances, twice the measured difference [rad]:
+#  "angle": wrdyn's contact point (the geometry's, from the profiles); "angle_c": at its
+#    patch's pressure centroid; flange: 1.1528, 1.1526 against 1.1591. That difference is not
+#    the reference's print resolution (5e-5) but where the two codes put the point: CONTACT's
+#    reference point (the patch's weighted centre) lies 25 um from wrdyn's, where the gauge
+#    corner turns the normal by 0.19 rad/mm (4.7 mrad), plus 1.6 mrad between the two codes'
+#    smoothing of the same rail points (next tolerance). The profile file itself resolves the
+#    flange angle no finer than its points: 0.185 mm apart there, 14 mrad of turn between
+#    segments; the tolerance (13 mrad) stays below one such step. Tread: 0.0061, 0.0063
+#    against 0.0064.
+#  "at_ref": wrdyn's rail profile (as loaded: smoothed, datum converted) at CONTACT's own
+#    reference point: flange 1.1575 (1.6 mrad), tread 0.00638 (2e-5, within the print
+#    resolution: the tolerance is twice that resolution, 1e-4).
+ANGLE_TOL = {"right": {"angle": 0.013, "angle_c": 0.013, "at_ref": 0.0032},
+             "left": {"angle": 6e-4, "angle_c": 3e-4, "at_ref": 1e-4}}
+
+
+@pytest.mark.parametrize("side", ["right", "left"])
+def test_contact_angle_against_contact(rows, side):
+    ws, out = rows
+    d = next(d for d in out if d["case"] == 14 and d["side"] == side)
+    got = {"angle": d["angle"], "angle_c": d["angle_c"],
+           "at_ref": mb.rail_angle(ws, d["y_rail_ref"])}
+    for key, tol in ANGLE_TOL[side].items():
+        assert abs(got[key] - d["angle_ref"]) < tol, (side, key, got[key], d["angle_ref"])
+
+
 def test_flange_contact_carries_the_wheel_load(rows):
     """At 6.5 mm the right wheel runs on its flange (contact angle 66 deg): CONTACT's normal
     force 15.4 kN carries the 10 kN wheel load together with the lateral creep force."""
     ws, out = rows
     d = next(d for d in out if d["case"] == 14 and d["side"] == "right")
-    assert d["angle_ref"] == pytest.approx(1.159, abs=1e-3)
     assert d["F"][0] == pytest.approx(d["F_ref"][0], rel=0.02)
