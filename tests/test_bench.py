@@ -66,7 +66,9 @@ def test_reference_checks(cluster_run):
     ex = s["strategies"]["exact"]
     assert ex["hertzian"]["max"] < 2.0 and ex["s1002-uic60"]["max"] < 2.0
     hf = s["strategies"]["hertz-fastsim"]["hertzian"]
-    assert 0.3 < hf["p50"] < 15.0
+    # Hertz + FASTSIM against the refined exact solver on the 8 quick Hertzian cases: median
+    # 0.63 % of mu N (measured); within a factor 2 of it
+    assert 0.32 < hf["p50"] < 1.3
     assert hf["mean_cost_us"] < 0.05 * ex["hertzian"]["mean_cost_us"]
     assert s["strategies"]["auto"]["s1002-uic60"]["cost_vs_exact"] <= 1.5
 
@@ -186,13 +188,35 @@ def test_strategy_definitions(tmp_path):
 
 
 def test_time_domain_scenario_in_process(tmp_path):
-    """A whole simulation per strategy against the always-exact run (short)."""
+    """A whole simulation per strategy against the always-exact run (short). The stored
+    trajectories are checked against direct runs of wrdyn.dynamics.simulate (their first 40
+    ms, on the same irregularity), and the deviation is computed here from them, not taken
+    from the bench's report."""
+    from wrdyn import dynamics as dyn
+    from wrdyn.bench.timedomain import wheelset_model
     s = bench_switch(tmp_path, strategies=["hertz-fastsim", "exact"], scenarios=["tangent-run"],
                      quick=True, workers=0, **QUIET)
     ex = s["strategies"]["exact"]["tangent-run"]
     hf = s["strategies"]["hertz-fastsim"]["tangent-run"]
-    assert ex["trajectory_deviation"] == 0.0
-    assert 1e-3 < hf["trajectory_deviation"] < 0.5
+    with Store(tmp_path / "store.sqlite") as st:
+        runs = st.results("switch")
+    ref = runs["tangent-run/ref"]
+    fast = next(v for k, v in runs.items() if k.startswith("tangent-run/hertz-fastsim@"))
+    irr = dyn.Irregularity.generate("erri-low", length=30.0 * 0.2 + 100.0, seed=1)
+    for run, model in ((ref, "exact"), (fast, "hertz-fastsim")):
+        r = dyn.simulate(wheelset_model().with_contact(model, gap="asymmetric", dx=0.0),
+                         speed=30.0, t_end=0.04, initial={"y": 2e-3},
+                         track=dyn.Track(irregularity=irr), dt_out=2e-3)
+        n = len(r.t) - 1                         # the last record is the truncated step's
+        assert n > 10 and np.allclose(run["t"][:n], r.t[:n], rtol=0, atol=1e-12)
+        assert np.allclose(run["y"][:n], r["y"][:n], rtol=1e-9, atol=1e-15), model
+    assert ref["t"][-1] == pytest.approx(0.2) and np.ptp(ref["y"]) > 1e-4   # it moved
+    dev = np.max(np.abs(np.interp(ref["t"], fast["t"], fast["y"]) - ref["y"])) / np.max(
+        np.abs(ref["y"]))
+    assert hf["trajectory_deviation"] == pytest.approx(dev, rel=1e-12)
+    # Hertz + FASTSIM against the exact solver over 0.2 s: 0.14 of the lateral amplitude
+    # (measured); within a factor 2 of it
+    assert 0.07 < dev < 0.28
     assert hf["wall_s_per_simulated_s"] < ex["wall_s_per_simulated_s"]
 
 
