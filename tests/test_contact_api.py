@@ -111,6 +111,12 @@ def test_hertz_fastsim_is_hertz_on_the_point(seed):
     assert r.penetration == pytest.approx(h.penetration, rel=1e-12)
 
 
+# KP's patch area against the exact solver's on the same nonelliptic gap, per shift: twice the
+# measured difference (-1.3, -3.8, -8.6 %), and at 6 mm (-20.3 %, KP's virtual penetration on
+# the two merging ellipses of the gauge corner) the 25 % it had.
+KP_AREA_TOL = {-2e-3: 0.027, 0.0: 0.076, 3e-3: 0.17, 6e-3: 0.25}
+
+
 def test_seed_cases_models_agree_where_they_should(seed):
     """The seed's four shifts: KP within 3 % of mu N of the exact solution, Hertz-FASTSIM
     within 2 % (at dy = 6 mm too: the 21 % it seemed to miss there was the exact solver's rigid
@@ -126,7 +132,7 @@ def test_seed_cases_models_agree_where_they_should(seed):
         assert ex.status == "ok" and not ex.info["grid"]["grown"] > 2
         errs[dy] = {m: max(abs(v.Fx - ex.Fx), abs(v.Fy - ex.Fy)) / (MU * Q) for m, v in r.items()}
         assert errs[dy]["kp"] < 0.03, (dy, errs[dy])
-        assert abs(r["kp"].area / ex.area - 1) < 0.25
+        assert abs(r["kp"].area / ex.area - 1) < KP_AREA_TOL[dy], (dy, r["kp"].area / ex.area)
     assert max(e["hertz-fastsim"] for e in errs.values()) < 0.02
 
 
@@ -167,12 +173,15 @@ def test_auto_reports_choice_and_blend_is_continuous(seed):
 
 
 def test_no_contact_is_a_result(seed):
+    """At dy = 9 mm the right wheel touches on its flange and has a second, separated point on
+    the tread 42 um from its rail (max_gap lists points up to 0.1 mm): pushed in by 1 nm, it
+    is a result with status "no contact" and zero forces."""
     cg = seed.contact_geometry(9e-3, 0.0)
+    assert len(cg.right) == 2
     far = max(cg.right, key=lambda q: q.gap)
-    r = wrdyn.solve_contact(far, penetration=1e-9, mu=MU, model="kp") if far.gap > 1e-8 else None
-    if r is None:
-        pytest.skip("no separated second point at this position")
-    assert r.status == "no contact" and r.Fn == 0 and r.Fx == 0
+    assert 1e-5 < far.gap < seed.max_gap, far.gap
+    r = wrdyn.solve_contact(far, penetration=1e-9, mu=MU, model="kp")
+    assert r.status == "no contact" and r.Fn == 0 and r.Fx == 0 and r.Fy == 0
 
 
 @pytest.mark.parametrize("kwargs, word", [
