@@ -34,8 +34,10 @@ Run:
     python examples/cosim_wheelset.py --t-end 1.0 --json [--master libcosim|fmpy|both]
           [--dt 0.002] [--fmu PATH]
 
-It prints one JSON line per master: master, max_deviation, t_end, dt, steps, contact_calls,
-wall_s, us_per_contact_call. The FMU is built into a temporary folder unless ``--fmu`` gives
+It prints one JSON line per master: master, max_deviation, t_end, dt, steps, contact_calls
+(counted by the wrapper at each call), master_steps (the FMU steps by the master's own clock:
+libcosim's execution time, fmpy's communication time, over the step), wall_s,
+us_per_contact_call. The FMU is built into a temporary folder unless ``--fmu`` gives
 one.
 """
 import argparse
@@ -91,12 +93,18 @@ class FmpyContact:
         self.vin = [vr[n] for n in INPUTS]
         self.vout = [vr[n] for n in OUTPUTS]
         self.h, self.t = h, 0.0
+        self.calls = 0
 
     def __call__(self, u):
+        self.calls += 1
         self.s.setReal(self.vin, u)
         self.s.doStep(self.t, self.h)
         self.t += self.h
         return self.s.getReal(self.vout)
+
+    def master_steps(self):
+        """Steps by the FMU's clock as fmpy drove it (its communication time / step)."""
+        return int(round(self.t / self.h))
 
     def close(self):
         self.s.terminate()
@@ -115,7 +123,8 @@ class LibcosimContact:
         from libcosimpy.CosimObserver import CosimObserver
         from libcosimpy.CosimSlave import CosimLocalSlave
         log_output_level(CosimLogLevel.WARNING)
-        self.ex = CosimExecution.from_step_size(step_size=max(int(round(h * 1e9)), 1))
+        self.step_ns = max(int(round(h * 1e9)), 1)
+        self.ex = CosimExecution.from_step_size(step_size=self.step_ns)
         self.idx = self.ex.add_local_slave(CosimLocalSlave(fmu_path=fmu, instance_name="contact"))
         self.obs = CosimObserver.create_last_value()
         self.ex.add_observer(self.obs)
@@ -126,12 +135,18 @@ class LibcosimContact:
         self.ex.integer_initial_value(self.idx, names["model"], 1)
         self.vin = [names[n] for n in INPUTS]
         self.vout = [names[n] for n in OUTPUTS]
+        self.calls = 0
 
     def __call__(self, u):
+        self.calls += 1
         self.man.slave_real_values(self.idx, self.vin, list(u))
         if not self.ex.step():
             raise RuntimeError("libcosim step failed")
         return self.obs.last_real_values(self.idx, self.vout)
+
+    def master_steps(self):
+        """Steps by libcosim's own clock: its execution time / its step size."""
+        return int(round(self.ex.status().current_time / self.step_ns))
 
     def close(self):
         pass
@@ -187,10 +202,11 @@ def compare(fmu, t_end=1.0, dt=2e-3, masters=("libcosim", "fmpy")):
         wall = time.perf_counter() - t0
         contact.close()
         yr = np.interp(t, t_ref, y_ref)
-        calls = 4 * (len(t) - 1)
+        calls = contact.calls                   # counted in the wrapper, one per FMU step
         out.append({"master": name,
                     "max_deviation": float(np.max(np.abs(y - yr)) / np.max(np.abs(y_ref))),
                     "t_end": t_end, "dt": dt, "steps": len(t) - 1, "contact_calls": calls,
+                    "master_steps": contact.master_steps(),
                     "wall_s": wall, "us_per_contact_call": wall / calls * 1e6,
                     "y_end_m": float(y[-1]), "y_end_native_m": float(yr[-1])})
     return out

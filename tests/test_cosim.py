@@ -7,19 +7,22 @@ from pathlib import Path
 
 import pytest
 
+import libcosimpy  # noqa: F401  (a test dependency, pyproject [test]: missing is a failure)
+
 EXAMPLE = Path(__file__).resolve().parents[1] / "examples" / "cosim_wheelset.py"
 pytestmark = pytest.mark.slow
 
 
 def test_both_masters_follow_the_native_integrator(contact_fmu):
-    pytest.importorskip("libcosimpy")
     r = subprocess.run([sys.executable, str(EXAMPLE), "--t-end", "0.12", "--json", "--fmu",
                         str(contact_fmu[0])], capture_output=True, text=True, timeout=600)
     assert r.returncode == 0, r.stderr[-3000:]
     rows = [json.loads(line) for line in r.stdout.splitlines() if line.startswith("{")]
     assert [row["master"] for row in rows] == ["libcosim", "fmpy"]
     for row in rows:
-        assert row["steps"] == 60 and row["contact_calls"] == 240
+        # RK4: four stages per step, one FMU call each, counted in the wrapper and by the
+        # master's own clock
+        assert row["steps"] == 60 and row["contact_calls"] == 240 and row["master_steps"] == 240
         assert row["max_deviation"] <= 0.01, row           # the target: 1 %
         # and tighter: the same kernel and table give ~1e-5; leaving out the gyroscopic
         # moment gives 1.6e-4 over 0.5 s, the tape-circle radius for omega 0.14
