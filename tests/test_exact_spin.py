@@ -5,8 +5,9 @@ import numpy as np
 import pytest
 
 import wrdyn
-from wrdyn.contact import hertz, kalker_coefficients, solve_patch
+from wrdyn.contact import hertz, solve_patch
 from wrdyn.contact.exact.transient import transient_rolling
+from conftest import kalker_e3
 
 # the issue's spin cases: G = 82 GPa, nu = 0.28, FN = 82 kN, mu = 0.3
 MAT = wrdyn.Material(G=82e9, nu=0.28)
@@ -32,15 +33,30 @@ def solve(gap, dx, dy, creepage, **kw):
                        model="exact", **kw)
 
 
-def test_large_spin_on_a_fine_grid_converges():
-    """The issue's failing case: a = 8, b = 4 mm, eta = -6.25e-4, phi = 0.625 1/m, 40 x 40
-    elements over the ellipse (was 'not converged', Fy = -6.8 kN, Fx = +394 N)."""
-    gap, dx, dy, h = ellipse_grid(8e-3, 4e-3, 40, ext=1.0)
+# CONTACT (E.A.H. Vollebregt; github.com/eve70a/CONTACT, Apache-2.0), examples/fastsim.inp,
+# first case: this Hertzian patch (AA = 8, BB = 4 mm, FN = 82 kN, mu 0.3, G = 82 GPa, nu 0.28,
+# CETA = -6.25e-4, CPHI = 6.25e-4 1/mm) solved with Kalker's exact theory on 44 x 44
+# elements over +-1.1 a, +-1.1 b; examples/fastsim.ref_out (commit d431cdb) prints
+# FY/FSTAT/FN -0.6074, MZ -4.821E+04 N mm, APPROACH 9.266E-02 mm, PMAX 1223 N/mm2.
+CONTACT_FASTSIM_CASE1 = {"Fy_muN": -0.6074, "Mz": -48.21, "penetration": 92.66e-6,
+                         "pmax": 1223e6}
+
+
+def test_large_spin_matches_contact_on_its_grid():
+    """The issue's failing case (was 'not converged', Fy = -6.8 kN, Fx = +394 N) on CONTACT's
+    own grid: wrdyn's exact solver gives CONTACT's printed numbers to their last digit
+    (measured: -0.60743, -48.21 N m, 92.656 um, 1223 MPa); tolerances are twice the print
+    resolution."""
+    gap, dx, dy, h = ellipse_grid(8e-3, 4e-3, 44, ext=1.1)
+    assert (dx, dy) == pytest.approx((0.4e-3, 0.2e-3), rel=1e-12)     # CONTACT's DQ, DY
     r = solve(gap, dx, dy, (0.0, -6.25e-4, 0.625))
     assert r.status == "ok"
     assert abs(r.Fx) < 1e-5 * MU * N                 # symmetric in y: no Fx
-    # grid-refined value (128 x 128 over +-1.1 a, b): 0.620; extrapolated 0.623
-    assert -r.Fy / (MU * N) == pytest.approx(0.622, abs=0.02)
+    ref = CONTACT_FASTSIM_CASE1
+    assert r.Fy / (MU * N) == pytest.approx(ref["Fy_muN"], abs=1e-4)
+    assert r.Mz == pytest.approx(ref["Mz"], abs=0.01)
+    assert r.penetration == pytest.approx(ref["penetration"], abs=1e-8)
+    assert r.pmax == pytest.approx(ref["pmax"], abs=1e6)
     r = solve(gap, dx, dy, (0.0, 0.0, 0.625))
     assert r.status == "ok" and r.Fy < 0
 
@@ -63,8 +79,10 @@ def test_grid_refinement_under_spin():
 
 def test_coarse_grid_spin_force():
     """The issue's pure-spin case on its 11 x 11 grid over +-1.57 a (circle a = 9 mm,
-    phi = 0.111 1/m): within 1.5 % of mu N of the 61 x 61 solution (it was 4 % low; the
-    refined value is Fy / mu N = -0.376)."""
+    phi = 0.111 1/m; it was 4 % of mu N low) against the same problem on 121 x 121 elements,
+    computed here; that reference is itself converged: 101 x 101 agrees within 1e-4 of mu N
+    (measured: -0.37947 coarse, -0.37646 and -0.37648 fine; 161 x 161 gives -0.37653). The
+    tolerance, 0.6 % of mu N, is twice the coarse grid's measured 0.30 %."""
     def circle(n):
         G, nu = MAT.G, MAT.nu
         R = 4 * (G / (1 - nu)) * (9e-3) ** 3 / (3 * N)
@@ -72,10 +90,10 @@ def test_coarse_grid_spin_force():
         x = (np.arange(n) - (n - 1) / 2) * dx
         X, Y = np.meshgrid(x, x, indexing="ij")
         return solve((X ** 2 + Y ** 2) / (2 * R), dx, dx, (0.0, 0.0, 0.111))
-    coarse, fine = circle(11), circle(61)
-    assert coarse.status == fine.status == "ok"
-    assert fine.Fy / (MU * N) == pytest.approx(-0.376, abs=0.005)
-    assert coarse.Fy / (MU * N) == pytest.approx(fine.Fy / (MU * N), abs=0.015)
+    coarse, fine, check = circle(11), circle(121), circle(101)
+    assert coarse.status == fine.status == check.status == "ok"
+    assert check.Fy / (MU * N) == pytest.approx(fine.Fy / (MU * N), abs=1e-4)
+    assert coarse.Fy / (MU * N) == pytest.approx(fine.Fy / (MU * N), abs=0.006)
 
 
 @pytest.mark.parametrize("cr", [(0.0, -3e-4, 0.6), (2e-4, 5e-4, -0.3), (-1e-3, 0.0, 1.5)])
@@ -118,7 +136,8 @@ def test_small_spin_limit_and_reciprocity(a_over_b):
     b = 5e-3
     gap, dx, dy, h = ellipse_grid(a_over_b * b, b, 40, ext=1.1)
     c = np.sqrt(h.a * h.b)
-    _, _, c23 = kalker_coefficients(h.a / h.b, MAT.nu)
+    assert h.a / h.b == pytest.approx(a_over_b, rel=1e-6)
+    _, _, c23 = kalker_e3(a_over_b, MAT.nu)         # Kalker's Table E.3, not the package's lookup
     rs = solve(gap, dx, dy, (0.0, 0.0, 1e-5))
     re = solve(gap, dx, dy, (0.0, 1e-8, 0.0))
     assert rs.stick[rs.pressure > 0].all() and re.stick[re.pressure > 0].all()
