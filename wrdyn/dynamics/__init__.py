@@ -10,8 +10,9 @@ from .models import LinearCreep, LinearGeometry, WheelsetModel, preset
 from .track import Irregularity, Track, spectrum
 from .simulate import nadal_limit, simulate
 from .results import Result
-from .analysis import bifurcation, critical_speed, eigenvalues, linear_equivalent, linearised, summary
+from .analysis import (bifurcation, critical_speed, eigenvalues, linear_equivalent, linearised,
+                       quasi_static, summary)
 
-__all__ = ["LinearCreep", "LinearGeometry", "WheelsetModel", "preset", "Track", "Irregularity",
+__all__ = ["quasi_static", "LinearCreep", "LinearGeometry", "WheelsetModel", "preset", "Track", "Irregularity",
            "spectrum", "simulate", "nadal_limit", "Result", "eigenvalues", "critical_speed",
            "bifurcation", "linearised", "linear_equivalent", "summary"]

@@ -40,6 +40,45 @@ def linearised(model, speed, eps=None):
     return A
 
 
+def quasi_static(model, speed, track, s=0.0):
+    """An approximate steady (quasi-static) state of ``model`` at constant ``speed`` [m/s]
+    at distance ``s`` [m] of ``track`` (a steady curve: take s inside its full curvature and
+    cant): the coordinates at which the generalised forces vanish with all rates zero, by
+    Powell's hybrid method on the compiled right-hand side. The contact forces are only
+    piecewise smooth, so the wheelsets' coordinates are not converged tightly: a run started
+    from this state (``simulate(initial=...)``) settles within a fraction of a second instead
+    of waiting out the car body's slow sway. Returns {state name: value}."""
+    from scipy.optimize import root
+    from .equations import B_IXX, B_IYY, B_IZZ, B_M
+    speed = check_range("speed", speed, 0.1, 200.0, "m/s")
+    if not isinstance(track, Track):
+        raise WrdynError(f"track must be a Track, got {type(track).__name__}")
+    S, n = system(model, speed, 1.0, track)
+    nq = (n - 1) // 2
+    from .contact import PER_WHEELSET
+    body, dof = S[0], S[1]
+    inertia = np.ones(nq)
+    for b in range(body.shape[0]):
+        for c in range(5):
+            if dof[b, c] >= 0:
+                inertia[dof[b, c]] = body[b, (B_M, B_M, B_IXX, B_IYY, B_IZZ)[c]]
+    rec = np.zeros((S[3].shape[0], PER_WHEELSET))
+    x = np.zeros(n)
+    x[-1] = s
+    dx = np.zeros(n)
+    scale = 1e-4                    # generalised forces in units of 10 kN (10 kN m)
+
+    def force(q):
+        x[:nq] = q
+        rhs(0.0, x, S, dx, rec)
+        return dx[nq:2 * nq] * inertia * scale
+
+    sol = root(force, np.zeros(nq), method="hybr")
+    if not np.all(np.isfinite(sol.x)) or np.max(np.abs(sol.x)) > 0.5:
+        raise WrdynError(f"no quasi-static state found at speed {speed!r} m/s")
+    return dict(zip(model.state_names[:nq], (float(v) for v in sol.x)))
+
+
 def eigenvalues(model, speed):
     """Eigenvalues [1/s] of the linearised model at speed [m/s] (complex array)."""
     return np.linalg.eigvals(linearised(model, speed))

@@ -24,18 +24,32 @@ relative rotation; the opposite on body j.
 
 Frame forces. The track frame of a body turns at Omega = -V k (a curve to the left turns the
 heading toward -y): in it a body of mass m feels m (V^2 k cos(c) - g sin(c)) along +y (cant
-angle c), m (V^2 k sin(c) + g cos(c) - g) along z (the static weight is carried by the
-suspension's preload and not modelled: coordinates are from static equilibrium), and
--Izz Omega' about z. Wheelset gyroscopics: I_yy omega (roll rate, yaw rate).
+angle c) and -Izz Omega' about z; along the canted normal weight and curving press it into
+the track with m (g cos(c) + V^2 k sin(c)), of which the static preload carries m g, so the
+net force along +z is m (g - g cos(c) - V^2 k sin(c)) (coordinates are from static
+equilibrium).
+
+Weight of displaced bodies. Each element carries its static preload (the weight it supports,
+``Assembly.element(preload=)``); it acts on both bodies at the displaced attachment point of
+the body it supports, so a rolled body's weight leans on its arms (the destabilising -m g h
+of its roll stiffness, Knothe and Stichel, Rail Vehicle Dynamics, 2017) and a body's lateral
+shift moves its weight onto the body below (the moment g sum m_i y_i). The load a wheelset
+carries from a track-following body (W_PG: the bogie preset's car body, the suspended
+wheelset's frame) acts at the design centre line. Second-order terms of the dynamic element
+forces are left out.
+
+Gyroscopics. A wheelset's spin I_yy omega times its roll and yaw rates against the ground:
+yaw rate - V k, roll rate + V dc/ds.
 
 Warm starts: when the contact workspace has exact-solver stores (``simulate(warm_start=
 True)``), every wheelset's points start the exact solver from their last solution on a grid
 of the same shape (stage to stage and step to step: the solution only is the initial guess).
 
-Wheel loads on the constraint (Q_left, Q_right): the axle load minus the suspension's and
-frame forces' vertical part; their difference from the roll balance about the wheelset
-centre with the lateral contact force taken quasi-statically, Fy_c = -(other lateral
-forces): Q_R - Q_L = (r0 F_y,other - M_x,other) / b.
+Wheel loads on the constraint (Q_left, Q_right): their sum is the axle load minus the
+suspension's and frame forces' vertical part; their split is the roll balance about the
+wheelset centre with the contact's own roll moment, M_x,contact + M_x,other = 0
+(:func:`_constraint_forces`), so the wheelset's lateral inertia (F_y,contact = m y'' -
+F_y,other) and the contact points' true arms are in it.
 """
 import math
 
@@ -43,7 +57,7 @@ from ..kernels import kernel
 from ..contact.wheel_kernels import MAX_POINTS
 from ..contact.wheelset_kernels import wheelset_geometry
 from .contact import LINEAR, PER_WHEEL, R_DY, R_SL, R_YAW, linear_contact, wheelset_forces
-from ..geometry.kernels import PT_GAP, PT_S
+from ..geometry.kernels import PT_GAP, PT_S, PT_Y
 from .track import CH_ALIGN, CH_CANT, CH_CROSS, CH_CURV, CH_GAUGE, CH_VERT, G_ACC, N_CH
 
 B_M, B_IXX, B_IYY, B_IZZ, B_X, B_KIND, B_WS = range(7)
@@ -51,12 +65,17 @@ N_B = 7
 KIND_BODY, KIND_WHEELSET = 0, 1
 C_Y, C_Z, C_ROLL, C_PITCH, C_YAW = range(5)
 E_I, E_J, E_XT = 0, 1, 2
-E_RA, E_RB, E_K, E_C = 3, 6, 9, 15
-N_E = 21
+E_RA, E_RB, E_K, E_C, E_P = 3, 6, 9, 15, 21
+N_E = 24
 (W_BODY, W_CONTACT, W_ELASTIC, W_FREE, W_LOAD, W_B, W_R0, W_LAM, W_F11, W_F22, W_MODEL,
- W_GAP, W_MU, W_IYY, W_TORQUE) = range(15)
-N_W = 15
+ W_GAP, W_MU, W_IYY, W_TORQUE, W_PG) = range(16)
+N_W = 16
 FD_S = 0.05          # m, difference of the track offsets for their rates
+#: the roll balance on the contact constraint is iterated until its residual moment is below
+#: this fraction of the axle load times the half contact distance (0.5 % of a wheel's static
+#: load), at most ROLL_ITER extra contact solves
+ROLL_TOL = 2.5e-3
+ROLL_ITER = 3
 
 
 @kernel
@@ -144,6 +163,90 @@ def _body_end(body, pose, vel, off, offr, b, p, pd):
 
 
 @kernel
+def _preload_moments(body, pose, off, P, i, j, u, gf):
+    """Second-order moments of an element's static preload P[3] (its force on body i, track
+    axes; -P on body j): it acts on both bodies at the displaced attachment point of the
+    body it supports (the one it pushes up; for an element to the track frame pressing body i
+    down, the track frame's point), so a rolled body's weight leans on its arms (the
+    destabilising m g h of Knothe and Stichel, Rail Vehicle Dynamics, 2017) and a body's
+    lateral shift moves its weight on the body below (g sum m y). u[0], u[1]: the
+    displacements of the two attachment points. A wheelset's spin takes no preload moment
+    (the axle boxes' bearings)."""
+    q = 0 if P[2] > 0.0 else 1
+    for k in range(2):
+        b = i if k == 0 else j
+        if b < 0:
+            continue
+        sg = 1.0 if k == 0 else -1.0
+        d0 = u[q, 0]
+        d1 = u[q, 1] - (pose[b, C_Y] + off[b, C_Y])
+        d2 = u[q, 2] - (pose[b, C_Z] + off[b, C_Z])
+        gf[b, C_ROLL] += sg * (d1 * P[2] - d2 * P[1])
+        if body[b, B_KIND] != KIND_WHEELSET:
+            gf[b, C_PITCH] += sg * (d2 * P[0] - d0 * P[2])
+        gf[b, C_YAW] += sg * (d0 * P[1] - d1 * P[0])
+
+
+@kernel
+def _main_arm(pts2, npts, side, d):
+    """Lateral arm [m] from the wheelset centre to wheel ``side``'s main contact point (its
+    smallest gap), the wheel solved at shift d from its rail; -1 when it has no point."""
+    best = -1
+    for i in range(npts[side]):
+        if best < 0 or pts2[side, i, PT_GAP] < pts2[side, best, PT_GAP]:
+            best = i
+    if best < 0:
+        return -1.0
+    return pts2[side, best, PT_Y] + (d if side == 0 else -d)
+
+
+@kernel
+def _constraint_forces(wsp, w, pts2, npts, geo, dy, dg, yaw, V, vy, vz, vroll, vyaw, omega,
+                       q_tot, fy_other, mx, D, W, r, slot, qrat):
+    """Contact forces of wheelset w on the contact constraint, carrying the total vertical
+    load q_tot [N]. Its split between the wheels is the roll balance about the wheelset
+    centre, M_x,contact + mx = 0 (mx: every other roll moment [N m]), with the contact's own
+    roll moment, so the wheelset's lateral inertia (m y'' = F_y,contact + fy_other) and the
+    contact points' true arms and heights are in it. The first split takes the lateral contact
+    force quasi-statically (-fy_other, at height r0) on the main points' arms; then a secant
+    iteration on the contact's residual moment (at most ROLL_ITER more solves) brings it below
+    ROLL_TOL. The wheelset's roll inertia on the constraint is left out."""
+    bw = wsp[w, W_B]
+    r0 = wsp[w, W_R0]
+    qmin = 1e-3 * wsp[w, W_LOAD]
+    aL = _main_arm(pts2[w], npts[w], 0, dy + 0.5 * dg)
+    aR = _main_arm(pts2[w], npts[w], 1, dy - 0.5 * dg)
+    if aL <= 0.0 or aR <= 0.0 or aL + aR < bw:
+        aL = bw + dy
+        aR = bw - dy
+    # Q_R aR - Q_L aL + r0 F_y,contact + mx = 0, F_y,contact = -fy_other
+    x = (r0 * fy_other - mx + q_tot * aL) / (aL + aR)
+    tol = ROLL_TOL * wsp[w, W_LOAD] * bw
+    slope = aL + aR
+    xp = 0.0
+    rp = 0.0
+    st = 0
+    for it in range(ROLL_ITER + 1):
+        x = min(max(x, qmin), max(q_tot - qmin, qmin))
+        st = wheelset_forces(True, pts2[w], npts[w], geo[w], dy, dg, yaw, V, vy, vz, vroll,
+                             vyaw, omega, max(q_tot - x, qmin), x, int(wsp[w, W_MODEL]),
+                             int(wsp[w, W_GAP]), wsp[w, W_MU], D, W, r, slot, qrat[w])
+        res = r[3] + r[PER_WHEEL + 3] + mx
+        if abs(res) <= tol or it == ROLL_ITER:
+            break
+        if it > 0 and x != xp:
+            s_new = (res - rp) / (x - xp)
+            # the moment grows with the right wheel's load (by about 2 b); a secant slope
+            # far from it (non-smooth forces, a clamped load) is not trusted
+            if 0.25 * (aL + aR) < s_new < 4.0 * (aL + aR):
+                slope = s_new
+        xp = x
+        rp = res
+        x = x - res / slope
+    return st
+
+
+@kernel
 def rhs(t, x, S, dx, rec):
     """dx = f(t, x); rec[n_wheelsets, PER_WHEELSET]: the wheelsets' contact records.
     Returns the worst contact status."""
@@ -227,6 +330,8 @@ def rhs(t, x, S, dx, rec):
             u[4, c] = m          # rotational moment on i
         F = u[3]
         M = u[4]
+        if elem[e, E_P] != 0.0 or elem[e, E_P + 1] != 0.0 or elem[e, E_P + 2] != 0.0:
+            _preload_moments(body, pose, off, elem[e, E_P:E_P + 3], i, j, u, gf)
         # on body i: force and moment about its centre
         gf[i, C_Y] += F[1]
         gf[i, C_Z] += F[2]
@@ -246,9 +351,16 @@ def rhs(t, x, S, dx, rec):
         cb = tv[CH_CANT]
         m = body[b, B_M]
         gf[b, C_Y] += m * (V * V * kb * math.cos(cb) - G_ACC * math.sin(cb))
-        gf[b, C_Z] += m * (V * V * kb * math.sin(cb) + G_ACC * math.cos(cb) - G_ACC)
+        # along the canted normal, weight and curving press the body into the track with
+        # m (g cos c + V^2 k sin c); the static preload carries m g
+        gf[b, C_Z] += m * (G_ACC - G_ACC * math.cos(cb) - V * V * kb * math.sin(cb))
         # Omega = -V k  ->  -Izz Omega' = Izz (V' k + V^2 dk/ds)
         gf[b, C_YAW] += body[b, B_IZZ] * (Vdot * kb + V * V * td[CH_CURV])
+        w = int(body[b, B_WS])
+        if body[b, B_KIND] == KIND_WHEELSET and w >= 0:
+            # the load carried from a body that follows the track (the bogie preset's car
+            # body, the suspended wheelset's frame) acts at the design centre line
+            gf[b, C_ROLL] += wsp[w, W_PG] * pose[b, C_Y]
     # wheel-rail contact
     for w in range(nw):
         b = int(wsp[w, W_BODY])
@@ -256,10 +368,14 @@ def rhs(t, x, S, dx, rec):
         r0 = wsp[w, W_R0]
         omega = V / r0 + vel[b, C_PITCH]
         hy = wsp[w, W_IYY] * omega
+        # gyroscopic moments from the rates against the ground: the track frame turns at
+        # -V k in yaw and V dc/ds in roll
+        yaw_rate = vel[b, C_YAW] - V * tv[CH_CURV]
+        roll_rate = vel[b, C_ROLL] + V * td[CH_CANT]
         dy = pose[b, C_Y] - tv[CH_ALIGN]
         yaw = pose[b, C_YAW] - td[CH_ALIGN]
         vy = vel[b, C_Y] - V * td[CH_ALIGN]
-        vyaw = vel[b, C_YAW] - V * tv[CH_CURV]
+        vyaw = yaw_rate
         r = rec[w]
         slot = w * 2 * MAX_POINTS if W[12][13].shape[0] >= (w + 1) * 2 * MAX_POINTS else -1
         vroll = vel[b, C_ROLL] - V * td[CH_CROSS]
@@ -272,18 +388,13 @@ def rhs(t, x, S, dx, rec):
                                  vyaw, omega, 0.0, 0.0, int(wsp[w, W_MODEL]),
                                  int(wsp[w, W_GAP]), wsp[w, W_MU], D, W, r, slot, qrat[w])
             gf[b, C_Z] += r[2] + r[PER_WHEEL + 2] - wsp[w, W_LOAD]
-            gf[b, C_ROLL] += r[3] + r[PER_WHEEL + 3] + vel[b, C_YAW] * hy
+            gf[b, C_ROLL] += r[3] + r[PER_WHEEL + 3] + yaw_rate * hy
         else:
-            bw = wsp[w, W_B]
-            q_tot = wsp[w, W_LOAD] - gf[b, C_Z]
-            mx = gf[b, C_ROLL] + vel[b, C_YAW] * hy
-            dq = (r0 * gf[b, C_Y] - mx) / bw
-            qL = max(0.5 * (q_tot - dq), 1e-3 * wsp[w, W_LOAD])
-            qR = max(0.5 * (q_tot + dq), 1e-3 * wsp[w, W_LOAD])
             vz = vel[b, C_Z] - V * td[CH_VERT]
-            st = wheelset_forces(True, pts2[w], npts[w], geo[w], dy, tv[CH_GAUGE], yaw, V, vy, vz, vroll,
-                                 vyaw, omega, qL, qR, int(wsp[w, W_MODEL]), int(wsp[w, W_GAP]),
-                                 wsp[w, W_MU], D, W, r, slot, qrat[w])
+            mx = gf[b, C_ROLL] + yaw_rate * hy
+            st = _constraint_forces(wsp, w, pts2, npts, geo, dy, tv[CH_GAUGE], yaw, V, vy, vz,
+                                    vroll, vyaw, omega, wsp[w, W_LOAD] - gf[b, C_Z],
+                                    gf[b, C_Y], mx, D, W, r, slot, qrat)
         worst = max(worst, st)
         r[R_DY] = dy
         r[R_YAW] = yaw
@@ -295,7 +406,7 @@ def rhs(t, x, S, dx, rec):
                         best = i
                 r[R_SL + side] = pts2[w, side, best, PT_S] if best >= 0 else 0.0
         gf[b, C_Y] += r[1] + r[PER_WHEEL + 1]
-        gf[b, C_YAW] += r[5] + r[PER_WHEEL + 5] - vel[b, C_ROLL] * hy
+        gf[b, C_YAW] += r[5] + r[PER_WHEEL + 5] - roll_rate * hy
         gf[b, C_PITCH] += r[4] + r[PER_WHEEL + 4] + wsp[w, W_TORQUE]
     # accelerations
     for b in range(nb):

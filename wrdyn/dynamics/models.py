@@ -12,10 +12,10 @@ from pathlib import Path
 import numpy as np
 
 from ..errors import WrdynError, check_choice, check_int, check_range
-from .equations import (B_IXX, B_IYY, B_IZZ, B_KIND, B_M, B_WS, B_X, E_C, E_I, E_J, E_K, E_RA, E_RB, E_XT, KIND_BODY,
-                        KIND_WHEELSET, N_B, N_E, N_W, W_B, W_BODY, W_CONTACT, W_ELASTIC, W_F11,
-                        W_F22, W_FREE, W_GAP, W_IYY, W_LAM, W_LOAD, W_MODEL, W_MU, W_R0,
-                        W_TORQUE)
+from .equations import (B_IXX, B_IYY, B_IZZ, B_KIND, B_M, B_WS, B_X, E_C, E_I, E_J, E_K, E_P,
+                        E_RA, E_RB, E_XT, KIND_BODY, KIND_WHEELSET, N_B, N_E, N_W, W_B, W_BODY,
+                        W_CONTACT, W_ELASTIC, W_F11, W_F22, W_FREE, W_GAP, W_IYY, W_LAM,
+                        W_LOAD, W_MODEL, W_MU, W_PG, W_R0, W_TORQUE)
 from .contact import LINEAR, WRDYN
 from .track import G_ACC
 
@@ -68,10 +68,14 @@ class Assembly:
         self.dofs.append(tuple(dofs))
         return len(self.bodies) - 1
 
-    def element(self, i, j, ra, rb, k=(0,) * 6, c=(0,) * 6, x_track=None):
+    def element(self, i, j, ra, rb, k=(0,) * 6, c=(0,) * 6, x_track=None, preload=0.0):
         """Spring-damper from point ra of body i to rb of body j (-1: track frame at
-        x_track, default body i's X); k = (kx, ky, kz, k_roll, k_pitch, k_yaw), c alike."""
+        x_track, default body i's X); k = (kx, ky, kz, k_roll, k_pitch, k_yaw), c alike;
+        ``preload`` [N]: the static vertical force it carries, on body j upward (the weight
+        it supports; on body i the opposite). The equations count its moments at the
+        displaced points (:func:`wrdyn.dynamics.equations._preload_moments`)."""
         row = np.zeros(N_E)
+        row[E_P + 2] = -float(preload)
         row[E_I], row[E_J] = i, j
         row[E_XT] = self.bodies[i][B_X] if x_track is None else x_track
         row[E_RA:E_RA + 3] = ra
@@ -91,7 +95,34 @@ class Assembly:
         self.bodies[body][B_KIND] = KIND_WHEELSET
         self.wheelsets.append(row)
 
+    def check_statics(self):
+        """Each body's static loads balance: a sprung body's preloads carry its weight, and
+        a wheelset's axle load is its weight, its elements' preloads and the rest carried
+        from the track-following frame (W_PG, at the design centre line; never negative).
+        Raises WrdynError naming the body."""
+        net = [-b[B_M] * G_ACC for b in self.bodies]
+        for e in self.elements:
+            pz = e[E_P + 2]
+            net[int(e[E_I])] += pz
+            if e[E_J] >= 0:
+                net[int(e[E_J])] -= pz
+        for w in self.wheelsets:
+            b = int(w[W_BODY])
+            if w[W_CONTACT] == LINEAR:
+                continue
+            w[W_PG] = w[W_LOAD] + net[b]
+            if w[W_PG] < -1e-6 * w[W_LOAD]:
+                raise WrdynError(f"{self.names[b]}: axle_load {w[W_LOAD]:.6g} N is less than the "
+                                 f"weight it carries ({w[W_LOAD] - w[W_PG]:.6g} N)")
+            net[b] = 0.0
+        for b, n in enumerate(net):
+            if self.bodies[b][B_KIND] != KIND_WHEELSET and abs(n) > 1e-6 * self.bodies[b][B_M] * G_ACC:
+                raise WrdynError(f"{self.names[b]}: the elements' preloads carry "
+                                 f"{n + self.bodies[b][B_M] * G_ACC:.6g} N of its weight "
+                                 f"{self.bodies[b][B_M] * G_ACC:.6g} N")
+
     def arrays(self):
+        self.check_statics()
         nb = len(self.bodies)
         dof = -np.ones((nb, 5), dtype=np.int64)
         names = []
@@ -214,7 +245,8 @@ def WheelsetModel(mass=1250.0, yaw_inertia=700.0, ky=0.0, kyaw=0.0, geometry="ta
                              "contact=LinearCreep(...)")
         b = a.body("wheelset", mass, roll_inertia, spin_inertia, yaw_inertia, dofs=dofs)
         a.wheelset(b, LINEAR, mass * G_ACC, geometry.half_contact_distance,
-                   geometry.nominal_radius, geometry.conicity, contact.f11, contact.f22)
+                   geometry.nominal_radius, geometry.conicity, contact.f11, contact.f22,
+                   spin_inertia=0.0)
         ws, gmode = None, "linear"
     else:
         if wheelset is None:
@@ -248,7 +280,8 @@ def load_parameters(name):
 
 
 def _add_bogie(a, P, prefix, X, frame_dofs, contact, gap, mu, elastic, free, load, bw, r0):
-    """Frame at X, two wheelsets at X +- semi-wheelbase, the primary suspension; returns
+    """Frame at X, two wheelsets at X +- semi-wheelbase, the primary suspension (each axle
+    box carries a quarter of the frame's weight and of its half of the car body); returns
     (frame index, {index: prefix})."""
     fr = P["frame"]
     f = a.body(prefix + "frame", fr["mass"], fr["Ixx"], fr["Iyy"], fr["Izz"], X=X, dofs=frame_dofs)
@@ -266,7 +299,8 @@ def _add_bogie(a, P, prefix, X, frame_dofs, contact, gap, mu, elastic, free, loa
         for sy in (-1.0, 1.0):
             a.element(w, f, (0.0, sy * p["lateral_semi_spacing"], 0.0),
                       (sx * P["semi_wheelbase"], sy * p["lateral_semi_spacing"], r0 - h_f),
-                      k=(p["kx"], p["ky"], p["kz"], 0, 0, 0), c=(p["cx"], p["cy"], p["cz"], 0, 0, 0))
+                      k=(p["kx"], p["ky"], p["kz"], 0, 0, 0), c=(p["cx"], p["cy"], p["cz"], 0, 0, 0),
+                      preload=G_ACC * (fr["mass"] + P["body"]["mass"] / 2) / 4)
         pre[w] = None
     return f, pre
 
@@ -278,7 +312,7 @@ def _secondary(a, P, f, j, Xf, Xb, hb):
         a.element(f, j, (0.0, sy * s["lateral_semi_spacing"], s["height"] - h_f),
                   (Xf - Xb, sy * s["lateral_semi_spacing"], s["height"] - hb),
                   k=(s["kx"], s["ky"], s["kz"], 0, 0, 0), c=(s["cx"], s["cy"] / 2, s["cz"], 0, 0, 0),
-                  x_track=Xf)
+                  x_track=Xf, preload=G_ACC * P["body"]["mass"] / 4)
     if s.get("kyaw_bogie", 0) or s.get("cyaw_bogie", 0):
         a.element(f, j, (0, 0, 0), (Xf - Xb, 0, 0), k=(0, 0, 0, 0, 0, s.get("kyaw_bogie", 0)),
                   c=(0, 0, 0, 0, 0, s.get("cyaw_bogie", 0)), x_track=Xf)
