@@ -4,8 +4,10 @@ numba reference-counts every NumPy-owned array it touches: each tuple access and
 the contact chain increfs and decrefs the 55 arrays of the contact workspace (atomic
 operations). ``numba.carray`` views of the same memory have no owner, so those operations
 vanish; on the wheelset's contact call that is 14.7 us instead of 20.6 (the same numbers).
-:func:`call` runs a function generated per layout of (D, W) and integrator, which builds
-the views from the arrays' addresses and calls the integrator; the function's module is
+:func:`call` runs a function generated per integrator and layout of (D, W) -- the arrays'
+dtypes and dimensions; their sizes are run-time arguments, so the wheelset, the bogie and the
+vehicle share one compiled runner per integrator -- which builds the views from the arrays'
+addresses and shapes and calls the integrator; the function's module is
 written to the cache directory (``$WRDYN_CACHE/views``) so that numba caches its compiled
 code like the kernels'. The caller keeps the arrays alive.
 """
@@ -49,7 +51,7 @@ def leaves(tree, out=None):
 def _layout(tree):
     if isinstance(tree, tuple):
         return tuple(_layout(t) for t in tree)
-    return (tree.dtype.str, tuple(int(s) for s in tree.shape))
+    return (tree.dtype.str, tree.ndim)
 
 
 @lru_cache(maxsize=1)
@@ -81,9 +83,10 @@ def _source(method, layout, s_at):
 
     def build(t):
         if is_leaf(t):
-            dt, shape = t
+            dt, ndim = t
             lines.insert(3, f"p{k[0]} = POINTERS[{np.dtype(dt).str!r}]")
-            e = f"carray(p{k[0]}(addrs[{k[0]}]), {shape!r})"
+            dims = "".join(f"shapes[{k[0]}, {d}], " for d in range(ndim))
+            e = f"carray(p{k[0]}(addrs[{k[0]}]), ({dims}))"
             k[0] += 1
             return e
         return "(" + "".join(build(x) + ", " for x in t) + ")"
@@ -92,7 +95,7 @@ def _source(method, layout, s_at):
     dexpr, wexpr = build(d), build(w)
     before = "".join(f"args[{i}], " for i in range(s_at))
     lines += ["", "", "@njit(cache=True, error_model='numpy')",
-              "def run(addrs, head, dw, *args):",
+              "def run(addrs, shapes, head, dw, *args):",
               f"    D = {dexpr}",
               f"    W = {wexpr}",
               "    S = head + (D, W, dw)",
@@ -137,6 +140,9 @@ def call(method, args, S, s_at):
     if not all(a.flags.c_contiguous and a.dtype.str in POINTERS for a in arrays):
         return getattr(it, method)(*args)
     addrs = np.array([a.ctypes.data for a in arrays], dtype=np.intp)
+    shapes = np.zeros((len(arrays), max(1, max(a.ndim for a in arrays))), dtype=np.intp)
+    for i, a in enumerate(arrays):
+        shapes[i, :a.ndim] = a.shape
     run = _runner(method, (_layout(D), _layout(W)), s_at)
     rest = tuple(args[:s_at]) + (0,) + tuple(args[s_at + 1:])
-    return run(addrs, S[:11], S[13], *rest)
+    return run(addrs, shapes, S[:11], S[13], *rest)
