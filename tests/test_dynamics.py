@@ -186,8 +186,9 @@ def test_geometry_table_against_the_online_solve(uic_wheelset, nonlinear):
     # the table takes a contact-point jump at the nearest node: the runs converge linearly in
     # the dy step (0.05 mm: 1.4 % of the amplitude over this run, 0.1 mm: 3 %)
     assert np.max(np.abs(a["y"] - b["y"])) < 0.02 * 2e-3
+    # the lateral force's RMS difference: measured 0.121 of the online run's RMS (1.5x that)
     rms = lambda v: np.sqrt(np.mean(v ** 2))
-    assert rms(a["right.Fy"] - b["right.Fy"]) < 0.25 * rms(b["right.Fy"])
+    assert rms(a["right.Fy"] - b["right.Fy"]) < 0.18 * rms(b["right.Fy"])
 
 
 def test_integrators_agree(nonlinear):
