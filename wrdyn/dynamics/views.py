@@ -18,6 +18,7 @@ from numba import types
 from numba.extending import intrinsic
 
 from . import integrators as it
+from ..kernels import SOURCES_DIGEST
 
 
 def _pointer(nbtype):
@@ -54,25 +55,10 @@ def _layout(tree):
     return (tree.dtype.str, tree.ndim)
 
 
-@lru_cache(maxsize=1)
-def _sources_digest():
-    """Digest of the package's source files (path, size, mtime): numba's cache of a module
-    does not see edits in the kernels it calls, so the generated module's name changes with
-    any of them."""
-    import hashlib
-    from pathlib import Path
-    h = hashlib.sha256()
-    root = Path(__file__).resolve().parents[1]
-    for f in sorted(root.rglob("*.py")):
-        st = f.stat()
-        h.update(f"{f.relative_to(root)}:{st.st_size}:{st.st_mtime_ns}".encode())
-    return h.hexdigest()[:16]
-
-
 def _source(method, layout, s_at):
     """Module source of the runner: an njit(cache=True) function (so numba caches it on disk
     like the kernels: the module lives in the cache directory)."""
-    lines = [f"# wrdyn sources {_sources_digest()}: a change of any kernel makes a new module",
+    lines = [f"# wrdyn sources {SOURCES_DIGEST}: a change of any kernel makes a new module",
              "from numba import carray, njit",
              "from wrdyn.dynamics.views import POINTERS",
              f"from wrdyn.dynamics.integrators import {method} as integrate", ""]
