@@ -1,21 +1,20 @@
 """The FMU: fmpy validation and simulation (CS and ME) against its in-process twin
-wrdyn.fmu.evaluate, a plain C host through dlopen, exported symbols, bad input, FMU state,
-several instances, DNV libcosim."""
-import shutil
+wrdyn.fmu.evaluate (and the twin against wrdyn.solve_contacts), a plain C host through
+dlopen, exported symbols, bad input, FMU state, several instances, two builds in one
+process, DNV libcosim. The wrappers' conformance under sanitizers: test_fmu_conformance.py."""
 import subprocess
 
+import fmpy
 import numpy as np
 import pytest
+from fmpy.fmi1 import FMICallException
+from fmpy.fmi2 import FMU2Slave
+from fmpy.validation import validate_fmu
 
-fmpy = pytest.importorskip("fmpy")
-from fmpy.fmi1 import FMICallException  # noqa: E402
-from fmpy.fmi2 import FMU2Slave  # noqa: E402
-from fmpy.validation import validate_fmu  # noqa: E402
-
-from wrdyn.fmu import evaluate  # noqa: E402
-from wrdyn.fmu import variables as V  # noqa: E402
-from wrdyn.fmu.build import build  # noqa: E402
-from wrdyn.fmu.hosts import compile_c_host, extract, run_c_host  # noqa: E402
+import wrdyn
+from wrdyn.fmu import evaluate, wheelset_from
+from wrdyn.fmu import variables as V
+from wrdyn.fmu.hosts import compile_c_host, extract, run_c_host
 
 pytestmark = pytest.mark.slow
 REAL_OUT = [n for n, *_ in V.OUTPUTS]
@@ -26,9 +25,30 @@ CASES = [({"ws.y": 0.003}, {"model": 0}),
          ({"ws.y": 0.0, "ws.z": -1e-4}, {"model": 1, "normal_mode": 1})]
 
 
+UIC = dict(wheel="S1002", rail="UIC60", back_to_back=1.360, radius=0.46)
+
+
 @pytest.fixture(scope="module")
 def fmu(contact_fmu):
     return contact_fmu
+
+
+@pytest.fixture(scope="module")
+def uic_fmu(tmp_path_factory):
+    """A second build, S1002 on UIC60, through the command line: (path, stdout, folder)."""
+    import sys
+    from io import StringIO
+
+    from wrdyn.cli import main
+    d = tmp_path_factory.mktemp("uic")
+    out, sys.stdout = sys.stdout, StringIO()
+    try:
+        assert main(["fmu", "build", "--out", str(d), "--wheel", "S1002", "--rail", "UIC60",
+                     "--back-to-back", "1.360", "--radius", "0.46"]) == 0
+        text = sys.stdout.getvalue()
+    finally:
+        sys.stdout = out
+    return d / "wrdyn_contact.fmu", text, d
 
 
 def unpacked(fmu):
@@ -70,6 +90,29 @@ def test_simulate_equals_evaluate(fmu, kind):
             assert last[name] == ref[name], (inputs, name)
 
 
+def test_twin_carries_the_loads_and_equals_solve_contacts():
+    """Each wheel's track-z force is its prescribed load (normal_mode 0; to 1e-4, the vertical
+    share of the tangential forces: measured 4.4 N of 70 kN), with different loads left and
+    right; and the twin's forces and moments are wrdyn.solve_contacts' on the same wheelset,
+    position, loads, friction and model (online geometry), wheel by wheel."""
+    ws = wheelset_from({})
+    for model_id, name in ((1, "hertz-fastsim"), (2, "kp")):
+        for y, yaw in ((0.003, 0.0), (-0.002, 0.004), (0.006, 0.01)):
+            r = evaluate({"ws.y": y, "ws.yaw": yaw, "load.left": 70e3, "load.right": 90e3},
+                         {"model": model_id, "geometry": 0, "mu": 0.4})
+            assert abs(r["left.Fz"] - 70e3) <= 1e-4 * 70e3, (name, y, r["left.Fz"])
+            assert abs(r["right.Fz"] - 90e3) <= 1e-4 * 90e3, (name, y, r["right.Fz"])
+            s = wrdyn.solve_contacts(ws, dy=y, yaw=yaw, vertical_load=[[70e3, 90e3]],
+                                     models=(name,), mu=0.4)
+            assert s["status"][0, 0].tolist() == [0, 0] and r["status"] == 0
+            for side, k in (("left", 0), ("right", 1)):
+                f, m = s["force"][0, 0, k], s["moment"][0, 0, k]
+                for i, ax in enumerate("xyz"):
+                    assert r[f"{side}.F{ax}"] == pytest.approx(f[i], rel=1e-9, abs=1e-6), (name, y, side, ax)
+                    assert r[f"{side}.M{ax}"] == pytest.approx(m[i], rel=1e-9, abs=1e-6), (name, y, side, ax)
+            assert abs(r["right.Fy"]) > 100.0 and abs(r["left.Fx"]) > 1000.0   # not trivially 0
+
+
 def test_evaluate_is_physical():
     """The twin is the same kernel as the Python API: loads carried, mirror symmetry."""
     a = evaluate({"ws.y": 0.002, "ws.yaw": 0.003})
@@ -108,15 +151,20 @@ def _slave(fmu, name="a"):
 
 
 def test_bad_input_is_fmi2error_not_a_crash(fmu):
+    """Bad input: fmi2Error and the error state (good values alone do not bring it back);
+    fmi2SetFMUstate to a state taken before does (FMI 2.0 section 2.1.3)."""
     s, vr = _slave(fmu)
+    st0 = s.getFMUState()
     s.setReal([vr["ws.y"]], [float("nan")])
     with pytest.raises(FMICallException):
         s.doStep(0.0, 1e-3)
-    s.setReal([vr["ws.y"]], [0.0])
+    with pytest.raises(FMICallException):
+        s.setReal([vr["ws.y"]], [0.0])                 # not allowed in the error state
+    s.setFMUState(st0)
     s.setReal([vr["load.left"]], [-1.0])
     with pytest.raises(FMICallException):
         s.doStep(0.0, 1e-3)
-    s.setReal([vr["load.left"]], [83.3e3])
+    s.setFMUState(st0)
     s.doStep(0.0, 1e-3)                                # recovers
     assert s.getInteger([vr["status"]])[0] == 0
     s.setReal([vr["ws.z"]], [2e-3])
@@ -124,6 +172,7 @@ def test_bad_input_is_fmi2error_not_a_crash(fmu):
     s.doStep(1e-3, 1e-3)                               # out of contact: ok, zero forces
     assert s.getInteger([vr["status"]])[0] == 2
     assert s.getReal([vr["right.Fz"], vr["left.Fn"]]) == [0.0, 0.0]
+    s.freeFMUState(st0)
     s.terminate()
     s.freeInstance()
 
@@ -148,7 +197,7 @@ def test_state_and_instances(fmu):
     a.setFMUState(st)
     assert a.getReal(out) == fa
     a.setReal([vr["ws.y"]], [-0.003])
-    a.doStep(2e-3, 1e-3)
+    a.doStep(1e-3, 1e-3)                  # the state's time: the end of the first step
     st2 = a.deSerializeFMUstate(blob)
     a.setFMUState(st2)
     assert a.getReal(out) == fa
@@ -176,21 +225,48 @@ def test_libcosim_runs_it(fmu):
     assert got[1] == pytest.approx(ref["left.Fz"], rel=1e-12)
 
 
-def test_two_fmus_with_different_profiles_do_not_interfere(tmp_path):
-    r1 = evaluate({"ws.y": 0.003})
-    r2 = evaluate({"ws.y": 0.003}, wheel="S1002", rail="UIC60", back_to_back=1.360, radius=0.46)
-    assert r1["right.y_contact"] != r2["right.y_contact"]
-    assert evaluate({"ws.y": 0.003}) == r1
-    assert np.isfinite(r2["right.Fy"])
+def test_two_fmus_with_different_profiles_do_not_interfere(fmu, uic_fmu):
+    """Two builds (S1002CN on CN60, S1002 on UIC60: the same modelIdentifier and fmi2*
+    symbols) loaded by fmpy in one process, their steps interleaved: each gives
+    wrdyn.solve_contacts' forces on its own wheelset (Hertz + FASTSIM, online geometry), and
+    their contact points differ."""
+    slaves = []
+    for f, name in ((fmu, "cn"), (uic_fmu, "uic")):
+        so, _, _ = extract(f[0], f[2] / "unpacked")
+        md = fmpy.read_model_description(str(f[0]))
+        s = FMU2Slave(guid=md.guid, unzipDirectory=str(so.parents[2]),
+                      modelIdentifier=md.coSimulation.modelIdentifier, instanceName=name)
+        s.instantiate()
+        s.setupExperiment(startTime=0.0)
+        s.enterInitializationMode()
+        vr = {v.name: v.valueReference for v in md.modelVariables}
+        s.setInteger([vr["model"], vr["geometry"]], [1, 0])
+        s.exitInitializationMode()
+        slaves.append((s, vr))
+    wheelsets = [wheelset_from({}), wheelset_from(UIC)]
+    forces = ["left.Fx", "left.Fy", "right.Fy", "right.Fz"]
+    for k, y in enumerate((0.003, -0.002, 0.005, 0.001)):
+        got = []
+        for s, vr in slaves:                       # interleaved: cn, uic, cn, uic, ...
+            s.setReal([vr["ws.y"], vr["ws.yaw"]], [y, y / 2])
+            s.doStep(k * 1e-3, 1e-3)
+            got.append(s.getReal([vr[n] for n in forces + ["right.y_contact"]]))
+        for g, ws in zip(got, wheelsets):
+            r = wrdyn.solve_contacts(ws, dy=y, yaw=y / 2, models=("hertz-fastsim",), mu=0.5)
+            f = r["force"][0, 0]
+            ref = [f[0, 0], f[0, 1], f[1, 1], f[1, 2]]
+            assert g[:4] == [pytest.approx(v, rel=1e-9, abs=1e-6) for v in ref], (k, y)
+        assert abs(got[0][4] - got[1][4]) > 1e-4, (k, y)     # contact points > 0.1 mm apart
+        assert abs(got[0][2] - got[1][2]) > 10.0, (k, y)      # and their forces differ
+    for s, _ in slaves:
+        s.terminate()
+        s.freeInstance()
 
 
-def test_cli_build(tmp_path, capsys):
-    from wrdyn.cli import main
-    assert main(["fmu", "build", "--out", str(tmp_path), "--wheel", "S1002", "--rail", "UIC60",
-                 "--back-to-back", "1.360", "--radius", "0.46"]) == 0
-    text = capsys.readouterr().out
+def test_cli_build(uic_fmu):
+    path, text, _ = uic_fmu
     assert "wrdyn_contact.fmu" in text and "win64:" in text
-    md = fmpy.read_model_description(str(tmp_path / "wrdyn_contact.fmu"))
+    md = fmpy.read_model_description(str(path))
     assert "S1002 on" in md.description and "0.46" in md.description
     names = {v.name: v for v in md.modelVariables}
     assert names["right.Fy"].unit == "N" and names["ws.omega"].unit == "rad/s"
@@ -202,6 +278,7 @@ def test_abuse_every_input_and_parameter(fmu, capfd):
     speed, loads of 0 and 1e9: fmi2Error with a message naming the variable, and the instance
     recovers (the next good step is ok and equals the twin)."""
     s, vr = _slave(fmu)
+    st0 = s.getFMUState()                # each fmi2Error leaves the error state through it
     ints = {n for n, *_ in V.INTEGER_PARAMETERS}
     names = [n for n, *_ in V.INPUTS] + [n for n, *_ in V.REAL_PARAMETERS]
     lo_hi = V.LIMITS
@@ -220,22 +297,24 @@ def test_abuse_every_input_and_parameter(fmu, capfd):
             with pytest.raises(FMICallException):
                 s.doStep(0.0, 1e-3)
             bad_count += 1
+            s.setFMUState(st0)
             if name in ints:
-                s.setInteger([vr[name]], [int(default)])
+                assert s.getInteger([vr[name]]) == [int(default)]
             else:
-                s.setReal([vr[name]], [default])
+                assert s.getReal([vr[name]]) == [default]
             s.doStep(0.0, 1e-3)                      # recovers
             assert s.getInteger([vr["status"]])[0] == 0
+            s.setFMUState(st0)
     for speed in (0.0, -30.0):
         s.setReal([vr["ws.vx"]], [speed])
         with pytest.raises(FMICallException):
             s.doStep(0.0, 1e-3)
-    s.setReal([vr["ws.vx"]], [83.3])
+        s.setFMUState(st0)
     for load in (0.0, 1e9):
         s.setReal([vr["load.left"]], [load])
         with pytest.raises(FMICallException):
             s.doStep(0.0, 1e-3)
-    s.setReal([vr["load.left"]], [83.3e3])
+        s.setFMUState(st0)
     s.doStep(0.0, 1e-3)
     ref = evaluate()
     assert s.getReal([vr["right.Fy"]])[0] == pytest.approx(ref["right.Fy"], rel=1e-12)
@@ -249,39 +328,54 @@ def test_abuse_every_input_and_parameter(fmu, capfd):
 
 
 def test_call_order_outside_the_state_machine(fmu):
-    """FMI 2.0 calls out of order get fmi2Error, the instance keeps its state and recovers."""
+    """FMI 2.0 calls out of order get fmi2Error and put the instance in the error state,
+    where only what the standard's tables allow there works; fmi2Reset brings it back."""
     so, res, guid = unpacked(fmu)
     md = fmpy.read_model_description(str(fmu[0]))
+    vr = {v.name: v.valueReference for v in md.modelVariables}
     s = FMU2Slave(guid=md.guid, unzipDirectory=str(so.parents[2]),
                   modelIdentifier=md.coSimulation.modelIdentifier, instanceName="order")
     s.instantiate()
-    with pytest.raises(FMICallException):
-        s.doStep(0.0, 1e-3)                         # before initialisation
-    with pytest.raises(FMICallException):
-        s.exitInitializationMode()                  # not in initialisation mode
-    s.setupExperiment(startTime=0.0)
-    s.enterInitializationMode()
-    with pytest.raises(FMICallException):
-        s.setupExperiment(startTime=0.0)            # only when instantiated
-    with pytest.raises(FMICallException):
-        s.enterInitializationMode()                 # twice
+
+    def ready():
+        s.reset()
+        s.setupExperiment(startTime=0.0)
+        s.enterInitializationMode()
+
+    def fails(call, *args):
+        with pytest.raises(FMICallException):
+            call(*args)
+        with pytest.raises(FMICallException):        # and the error state refuses a step
+            s.doStep(0.0, 1e-3)
+
+    fails(s.doStep, 0.0, 1e-3)                      # before initialisation
+    s.reset()
+    fails(s.exitInitializationMode)                 # not in initialisation mode
+    s.reset()
+    fails(s.getReal, [vr["right.Fy"]])              # an output in instantiated
+    s.reset()
+    assert s.getReal([vr["ws.vx"]]) == [83.3]       # an input there: its start value
+    ready()
+    fails(s.setupExperiment, None, 0.0)             # only when instantiated
+    ready()
+    fails(s.enterInitializationMode)                # twice
+    ready()
+    fails(s.terminate)                              # not in initialisation mode
+    for t, h in ((float("nan"), 1e-3), (0.0, -1e-3), (0.0, 0.0), (1e-3, 1e-3)):
+        ready()
+        s.exitInitializationMode()
+        fails(s.doStep, t, h)                       # NaN time, h <= 0, a jump ahead
+    ready()
     s.exitInitializationMode()
-    with pytest.raises(FMICallException):
-        s.doStep(float("nan"), 1e-3)
-    with pytest.raises(FMICallException):
-        s.doStep(0.0, -1e-3)
-    s.doStep(0.0, 1e-3)                             # recovers
+    s.doStep(0.0, 1e-3)
+    s.doStep(1e-3, 1e-3)                            # the next step
     s.terminate()
-    with pytest.raises(FMICallException):
-        s.doStep(1e-3, 1e-3)                        # after terminate
-    with pytest.raises(FMICallException):
-        s.terminate()
-    s.reset()                                       # back to instantiated
+    fails(s.doStep, 2e-3, 1e-3)                     # after terminate
+    s.reset()
     s.setupExperiment(startTime=0.0)
     s.enterInitializationMode()
     s.exitInitializationMode()
     s.doStep(0.0, 1e-3)
-    vr = {v.name: v.valueReference for v in md.modelVariables}
     assert s.getInteger([vr["status"]])[0] == 0
     s.terminate()
     s.freeInstance()
@@ -344,7 +438,8 @@ def test_directional_derivatives(fmu):
         evaluate(x0, {"model": 1})["right.Fy"], rel=1e-12)
     with pytest.raises(FMICallException):
         s.getDirectionalDerivative(outs, [vr["mu"]], [1.0])       # a parameter: not a known
-    s.terminate()
+    with pytest.raises(FMICallException):
+        s.terminate()                                 # the error state allows no terminate
     s.freeInstance()
 
 

@@ -6,17 +6,25 @@ compiled by llvmlite for generic x86-64 (PIC) with the function renamed to ``wrd
 and linked with ``fmu/wrdyn_fmu.c`` into ``binaries/linux64/wrdyn_contact.so`` that exports
 only ``fmi2*``. Symbols the IR declares for numba's error paths (Python C-API, NRT) get hidden
 stubs; ``--no-undefined`` proves nothing else is missing. Profiles, Kalker's table and the
-workspace's initial image go to ``resources/wrdyn_image.bin``.
+workspace's initial image go to ``resources/wrdyn_image.bin`` (:func:`write_image`: a checked
+header, then only the block's nonzero runs).
+
+A process keeps each compiled kernel (by build options), so that a second build of the same
+model (another folder, or ``sanitize=True``: the wrappers under AddressSanitizer and UBSan,
+for tests/test_fmu_conformance.py) only links.
 """
 import hashlib
 import re
 import shutil
+import struct
 import subprocess
 import tempfile
 import uuid
 import zipfile
 from pathlib import Path
 from xml.sax.saxutils import escape
+
+import numpy as np
 
 from ..errors import WrdynError
 from . import variables as V
@@ -27,6 +35,75 @@ SOURCES = ROOT / "fmu"
 LIBM = {"sqrt", "asinh", "atan2", "hypot", "atan", "asin", "acos", "exp", "log", "pow", "sin",
         "cos", "tan", "sinh", "cosh", "tanh", "acosh", "atanh", "floor", "ceil", "fmod", "log1p",
         "expm1", "cbrt", "round", "trunc", "memset", "memcpy", "memmove", "erf", "erfc"}
+#: the wrappers' C files and the headers they include (copied to the FMU's sources/)
+HEADERS = ("wrdyn_image.h", "wrdyn_fsm.h", "wrdyn_uri.h")
+#: gcc flags of a sanitizer build (tests): AddressSanitizer, LeakSanitizer, UBSan (with
+#: float-cast-overflow, which gcc leaves out of "undefined"), no recovery
+SANITIZE = ["-fsanitize=address,undefined,float-cast-overflow", "-fno-sanitize-recover=all",
+            "-fno-omit-frame-pointer", "-g", "-O1"]
+IMAGE_MAGIC = b"WRDYNIMG"
+IMAGE_VERSION = 1
+IMAGE_HEADER = 40
+#: the model descriptions' <LogCategories> (fmu/wrdyn_fsm.h: LOG_NAMES, in that order)
+LOG_CATEGORIES = [
+    ("logStatusError", "why a call answered fmi2Error (on unless switched off by "
+                       "fmi2SetDebugLogging)"),
+    ("logStatusWarning", "a kernel status other than ok that still answers fmi2OK: not "
+                         "converged, no contact, patch at grid edge, derailed (debug logging)"),
+    ("logStatusDiscard", "why a status query answered fmi2Discard (debug logging)")]
+_COMPILED = {}
+
+
+def fnv1a(text):
+    """64-bit FNV-1a of a string (the wrappers' wrdyn_hash): binds images to a build's GUID."""
+    h = 14695981039346656037
+    for b in text.encode():
+        h = ((h ^ b) * 1099511628211) % (1 << 64)
+    return h
+
+
+def image_segments(block, gap=512):
+    """(offset, count) runs of the block's nonzero doubles (bitwise: -0.0 is kept), joined
+    across zero gaps shorter than ``gap`` doubles."""
+    bits = np.ascontiguousarray(block, dtype=np.float64).view(np.uint64)
+    nz = np.flatnonzero(bits)
+    if nz.size == 0:
+        return []
+    cut = np.flatnonzero(np.diff(nz) > gap)
+    starts = np.r_[nz[0], nz[cut + 1]]
+    ends = np.r_[nz[cut], nz[-1]] + 1
+    return [(int(a), int(b - a)) for a, b in zip(starts, ends)]
+
+
+def write_image(block, path, guid):
+    """resources/wrdyn_image.bin (fmu/wrdyn_image.h): header "WRDYNIMG", version, header
+    length, the block's length in doubles, the number of segments and the GUID's hash; the
+    segment table (offset, count); the segments' doubles. Little-endian."""
+    block = np.ascontiguousarray(block, dtype=np.float64)
+    segs = image_segments(block)
+    with open(path, "wb") as f:
+        f.write(IMAGE_MAGIC + struct.pack("<IIQQQ", IMAGE_VERSION, IMAGE_HEADER, block.size,
+                                          len(segs), fnv1a(guid)))
+        for off, cnt in segs:
+            f.write(struct.pack("<QQ", off, cnt))
+        for off, cnt in segs:
+            f.write(block[off:off + cnt].astype("<f8").tobytes())
+    return segs
+
+
+def read_image(path):
+    """(block, GUID hash) of an image file: the inverse of :func:`write_image` (tests)."""
+    raw = Path(path).read_bytes()
+    if raw[:8] != IMAGE_MAGIC:
+        raise WrdynError(f"{path} is not a wrdyn image")
+    version, head, n, nseg, ghash = struct.unpack("<IIQQQ", raw[8:IMAGE_HEADER])
+    table = np.frombuffer(raw, "<u8", 2 * nseg, IMAGE_HEADER).reshape(-1, 2)
+    data = np.frombuffer(raw, "<f8", offset=IMAGE_HEADER + 16 * nseg)
+    block, at = np.zeros(n), 0
+    for off, cnt in table:
+        block[off:off + cnt] = data[at:at + cnt]
+        at += cnt
+    return block, ghash
 
 
 def fmi_headers():
@@ -128,6 +205,13 @@ def real(name, vr, causality, variability, unit, desc, start=None, initial=None,
     return f"    <ScalarVariable {attrs}>\n      <Real{u}{s}{d}/>\n    </ScalarVariable>"
 
 
+def log_categories_xml():
+    """The <LogCategories> element of both model descriptions."""
+    rows = "\n".join(f'    <Category name="{n}" description="{escape(d)}"/>'
+                     for n, d in LOG_CATEGORIES)
+    return f"  <LogCategories>\n{rows}\n  </LogCategories>"
+
+
 def model_description(guid, build_info):
     outputs = []
 
@@ -167,6 +251,7 @@ def model_description(guid, build_info):
   <UnitDefinitions>
 {units_xml}
   </UnitDefinitions>
+{log_categories_xml()}
   <DefaultExperiment startTime="0" stopTime="1" stepSize="0.001"/>
   <ModelVariables>
 {vars_xml}
@@ -190,33 +275,55 @@ def run(cmd, cwd=None):
     return r.stdout
 
 
-def build(out_dir, progress=None, **build_options):
+def _contact_kernel(build_options, log):
+    """The contact kernel compiled once per process and build options: {ir, native, guid,
+    block, obj (the object file's bytes)}."""
+    from . import BUILD_DEFAULTS, model
+    key = ("contact", tuple(sorted(dict(BUILD_DEFAULTS, **build_options).items())))
+    if key not in _COMPILED:
+        log("compiling the kernel (numba)")
+        block, specs, template, step = model(**build_options)
+        ir, native = kernel_ir(block, step)
+        guid = "{" + str(uuid.UUID(hashlib.md5(ir.encode() + block.tobytes()).hexdigest())) + "}"
+        log("LLVM IR -> object (llvmlite)")
+        _COMPILED[key] = dict(ir=ir, native=native, guid=guid, block=block,
+                              obj=_object_bytes(ir, native, "wrdyn_step"))
+    return _COMPILED[key]
+
+
+def _object_bytes(ir, native, symbol):
+    with tempfile.TemporaryDirectory() as tmp:
+        compile_object(ir, native, Path(tmp) / "kernel.o", symbol=symbol)
+        return (Path(tmp) / "kernel.o").read_bytes()
+
+
+def build(out_dir, progress=None, sanitize=False, **build_options):
     """Build DIR/wrdyn_contact.fmu for the wheelset build options; returns its path and a dict
-    of facts (symbols stubbed, binary size, win64 built or why not)."""
-    from . import model, wheelset_from
+    of facts (symbols stubbed, binary size, win64 built or why not). sanitize: link the
+    wrapper with AddressSanitizer and UBSan (:data:`SANITIZE`; for a C test harness only: a
+    host without the sanitizer runtime cannot load it; no win64)."""
+    from . import wheelset_from
     step_log = progress or (lambda msg: None)
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
     ws = wheelset_from(build_options)
-    step_log("compiling the kernel (numba)")
-    block, specs, template, step = model(**build_options)
-    ir, native = kernel_ir(block, step)
-    guid = "{" + str(uuid.UUID(hashlib.md5(ir.encode() + block.tobytes()).hexdigest())) + "}"
-    facts = {"guid": guid, "memory_block_bytes": int(block.nbytes)}
+    k = _contact_kernel(build_options, step_log)
+    ir, native, guid, block = k["ir"], k["native"], k["guid"], k["block"]
+    facts = {"guid": guid, "memory_block_bytes": int(block.nbytes), "sanitize": bool(sanitize)}
     with tempfile.TemporaryDirectory() as tmp:
         tmp = Path(tmp)
-        step_log("LLVM IR -> object (llvmlite)")
-        compile_object(ir, native, tmp / "kernel.o")
+        (tmp / "kernel.o").write_bytes(k["obj"])
         stubs, funcs, datas = stubs_source(ir)
         facts["stubbed_functions"], facts["stubbed_data"] = funcs, datas
         (tmp / "stubs.c").write_text(stubs)
         (tmp / "wrdyn_config.h").write_text(config_header(guid, int(block.shape[0])))
         fmu_root, so = _tree(tmp, MODEL_ID)
         step_log("linking the FMI 2.0 wrapper (gcc)")
-        _link([SOURCES / "wrdyn_fmu.c"], tmp, so)
-        facts["win64"] = _win64(ir, native, tmp, fmu_root, guid, block)
-        block.tofile(fmu_root / "resources" / "wrdyn_image.bin")
-        for f in ("wrdyn_fmu.c", "wrdyn_image.h", "numba_support.c"):
+        _link([SOURCES / "wrdyn_fmu.c"], tmp, so, sanitize)
+        facts["win64"] = "skipped: sanitizer build" if sanitize else _win64(
+            ir, native, tmp, fmu_root, guid, block)
+        facts["image_segments"] = len(write_image(block, fmu_root / "resources" / "wrdyn_image.bin", guid))
+        for f in ("wrdyn_fmu.c", "numba_support.c") + HEADERS:
             shutil.copy(SOURCES / f, fmu_root / "sources" / f)
         info = (f"{ws.wheel.name} on {ws.rail.name}, gauge {ws.gauge} m, back-to-back "
                 f"{ws.back_to_back} m, r0 {ws.nominal_radius} m, inclination "
@@ -244,37 +351,59 @@ def _zip(root, path):
     return path
 
 
-def _link(sources, tmp, so):
-    """gcc: the wrapper, numba's support and stubs, the kernel object -> so (fmi2* only)."""
+def _link(sources, tmp, so, sanitize=False):
+    """gcc: the wrapper, numba's support and stubs, the kernel object -> so (fmi2* only);
+    sanitize: with :data:`SANITIZE`."""
     (tmp / "exports.map").write_text("{ global: fmi2*; local: *; };\n")
-    run(["gcc", "-shared", "-fPIC", "-O2", "-fvisibility=hidden", f"-I{fmi_headers()}",
+    flags = SANITIZE if sanitize else ["-O2"]
+    run(["gcc", "-shared", "-fPIC", *flags, "-fvisibility=hidden", f"-I{fmi_headers()}",
          f"-I{tmp}", *map(str, sources), str(SOURCES / "numba_support.c"), str(tmp / "stubs.c"),
          str(tmp / "kernel.o"), "-o", str(so), f"-Wl,--version-script={tmp / 'exports.map'}",
          "-Wl,--no-undefined", "-lm"])
 
 
-def build_dynamics(out_dir, model="wheelset", progress=None, speed=30.0, **build_options):
-    """Build DIR/wrdyn_dynamics.fmu: the wheelset or bogie dynamics as a Model Exchange FMU
-    (wrdyn.fmu.dynamics_me) on the build options' wheelset; returns its path and facts."""
+def _dynamics_kernel(model, speed, build_options, log):
+    """The dynamics' right-hand side compiled once per process, model, speed and build
+    options: {ir, native, guid, block, states, outs, nx, nrec, obj}."""
     from . import wheelset_from
-    from .dynamics_me import ME_ID, block_rhs_function, kernel_ir as me_ir, me_layout, me_model
+    from ..dynamics.contact import PER_WHEELSET
+    from .dynamics_me import block_rhs_function, kernel_ir as me_ir, me_layout, me_model
+    from . import BUILD_DEFAULTS
+    key = ("dynamics", model, float(speed),
+           tuple(sorted(dict(BUILD_DEFAULTS, **build_options).items())))
+    if key not in _COMPILED:
+        m = me_model(model, wheelset_from(build_options))
+        log("compiling the equations (numba)")
+        block, specs, template, states, outs, nw = me_layout(m, speed)
+        nx, nrec = len(states), nw * PER_WHEELSET
+        ir, native = me_ir(nx, nrec, int(block.shape[0]), block_rhs_function(specs, template))
+        guid = "{" + str(uuid.UUID(hashlib.md5(ir.encode() + block.tobytes()).hexdigest())) + "}"
+        log("LLVM IR -> object (llvmlite)")
+        _COMPILED[key] = dict(ir=ir, native=native, guid=guid, block=block, states=states,
+                              outs=outs, nx=nx, nrec=nrec,
+                              obj=_object_bytes(ir, native, "wrdyn_deriv"))
+    return _COMPILED[key]
+
+
+def build_dynamics(out_dir, model="wheelset", progress=None, speed=30.0, sanitize=False,
+                   **build_options):
+    """Build DIR/wrdyn_dynamics.fmu: the wheelset or bogie dynamics as a Model Exchange FMU
+    (wrdyn.fmu.dynamics_me) on the build options' wheelset; returns its path and facts.
+    sanitize: as for :func:`build` (also leaves the binary in DIR)."""
+    from . import wheelset_from
+    from .dynamics_me import ME_ID
     log = progress or (lambda msg: None)
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
     ws = wheelset_from(build_options)
-    m = me_model(model, ws)
-    log("compiling the equations (numba)")
-    block, specs, template, states, outs, nw = me_layout(m, speed)
-    from ..dynamics.contact import PER_WHEELSET
-    nx, nrec = len(states), nw * PER_WHEELSET
-    ir, native = me_ir(nx, nrec, int(block.shape[0]), block_rhs_function(specs, template))
-    guid = "{" + str(uuid.UUID(hashlib.md5(ir.encode() + block.tobytes()).hexdigest())) + "}"
+    k = _dynamics_kernel(model, speed, build_options, log)
+    ir, guid, block, states, outs = k["ir"], k["guid"], k["block"], k["states"], k["outs"]
+    nx, nrec = k["nx"], k["nrec"]
     facts = {"guid": guid, "memory_block_bytes": int(block.nbytes), "states": states,
-             "outputs": [o[0] for o in outs], "model": model}
+             "outputs": [o[0] for o in outs], "model": model, "sanitize": bool(sanitize)}
     with tempfile.TemporaryDirectory() as tmp:
         tmp = Path(tmp)
-        log("LLVM IR -> object (llvmlite)")
-        compile_object(ir, native, tmp / "kernel.o", symbol="wrdyn_deriv")
+        (tmp / "kernel.o").write_bytes(k["obj"])
         stubs, funcs, datas = stubs_source(ir)
         (tmp / "stubs.c").write_text(stubs)
         (tmp / "wrdyn_me_config.h").write_text("\n".join([
@@ -287,15 +416,17 @@ def build_dynamics(out_dir, model="wheelset", progress=None, speed=30.0, **build
             _c_array("OUT_IDX", "int", [str(o[2]) for o in outs]), ""]))
         root, so = _tree(tmp, ME_ID)
         log("linking the FMI 2.0 Model Exchange wrapper (gcc)")
-        _link([SOURCES / "wrdyn_me.c"], tmp, so)
-        block.tofile(root / "resources" / "wrdyn_image.bin")
-        for f in ("wrdyn_me.c", "wrdyn_image.h", "numba_support.c"):
+        _link([SOURCES / "wrdyn_me.c"], tmp, so, sanitize)
+        facts["image_segments"] = len(write_image(block, root / "resources" / "wrdyn_image.bin", guid))
+        for f in ("wrdyn_me.c", "numba_support.c") + HEADERS:
             shutil.copy(SOURCES / f, root / "sources" / f)
         info = (f"{model} dynamics (Hertz + FASTSIM, geometry table) on {ws.wheel.name} / "
                 f"{ws.rail.name}; input speed [m/s]")
         (root / "modelDescription.xml").write_text(me_description(guid, info, states, outs, speed))
         facts["binary_bytes"] = so.stat().st_size
         path = _zip(root, out_dir / f"{ME_ID}.fmu")
+        if sanitize:
+            shutil.copy(so, out_dir / so.name)
     return path, facts
 
 
@@ -337,6 +468,7 @@ def me_description(guid, info, states, outs, speed):
   <UnitDefinitions>
 {chr(10).join(f'    <Unit name="{u}"/>' for u in units)}
   </UnitDefinitions>
+{log_categories_xml()}
   <DefaultExperiment startTime="0" stopTime="1"/>
   <ModelVariables>
 {chr(10).join(v)}
