@@ -9,8 +9,12 @@ Hertz + FASTSIM and mu = 0.3, starting 3 mm off centre.
 The master holds the states (y, yaw, vy, vyaw) and integrates them with RK4 at the step
 ``--dt``. At every stage it:
 
-1. computes the wheel loads from the vertical and quasi-static roll balance, as wrdyn.dynamics
-   does on the contact constraint: Q_R - Q_L = (r0 F_y,spring - vyaw I_spin omega) / b;
+1. computes the wheel loads from the vertical and quasi-static roll balance
+   Q_R - Q_L = (r0 F_y,spring - vyaw I_spin omega) / b. wrdyn.dynamics (since commit 8dcc431)
+   balances roll on the contact constraint with the contact's own moment: the lateral inertia
+   m y'' and the contact points' true arms, iterated. The master, which sees only the FMU's
+   outputs, keeps the simpler split; over 0.12 s that differs from the native run by 1e-4 of
+   the lateral amplitude (it was 1e-5 before the change);
 2. sets the FMU's inputs: ws.y, ws.yaw, ws.vx, ws.vy, ws.vyaw, ws.omega = V / r0, load.left,
    load.right;
 3. steps it: one FMU step of dt / 4 per stage, because the contact FMU is algebraic and its

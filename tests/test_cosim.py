@@ -24,8 +24,11 @@ def test_both_masters_follow_the_native_integrator(contact_fmu):
         # master's own clock
         assert row["steps"] == 60 and row["contact_calls"] == 240 and row["master_steps"] == 240
         assert row["max_deviation"] <= 0.01, row           # the target: 1 %
-        # and tighter: the same kernel and table give ~1e-5; leaving out the gyroscopic
-        # moment gives 1.6e-4 over 0.5 s, the tape-circle radius for omega 0.14
-        assert row["max_deviation"] <= 5e-5, row
+        # and tighter: the same kernel and table gave ~1e-5 while the native constraint used
+        # the master's quasi-static roll balance; since it takes the contact's own moment
+        # (lateral inertia, true arms: wrdyn.dynamics, commit 8dcc431) the measured
+        # difference is 1.05e-4 over 0.12 s; twice that. (Leaving out the gyroscopic moment
+        # gave 1.6e-4 over 0.5 s, the tape-circle radius for omega 0.14.)
+        assert row["max_deviation"] <= 2.1e-4, row
     # the run moved: a wrong coupling (loads, roll rate, omega) would not stay within 1 %
     assert abs(rows[0]["y_end_m"] - 3e-3) > 1e-4
