@@ -108,8 +108,9 @@ def test_twin_carries_the_loads_and_equals_solve_contacts():
             for side, k in (("left", 0), ("right", 1)):
                 f, m = s["force"][0, 0, k], s["moment"][0, 0, k]
                 for i, ax in enumerate("xyz"):
-                    assert r[f"{side}.F{ax}"] == pytest.approx(f[i], rel=1e-9, abs=1e-6), (name, y, side, ax)
-                    assert r[f"{side}.M{ax}"] == pytest.approx(m[i], rel=1e-9, abs=1e-6), (name, y, side, ax)
+                    where = (name, y, side, ax)
+                    assert r[f"{side}.F{ax}"] == pytest.approx(f[i], rel=1e-9, abs=1e-6), where
+                    assert r[f"{side}.M{ax}"] == pytest.approx(m[i], rel=1e-9, abs=1e-6), where
             assert abs(r["right.Fy"]) > 100.0 and abs(r["left.Fx"]) > 1000.0   # not trivially 0
 
 

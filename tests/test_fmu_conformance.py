@@ -120,7 +120,7 @@ def test_fmpy_under_a_folder_with_spaces_and_non_ascii(contact_fmu, dynamics_fmu
         s.doStep(k * 1e-3, 1e-3)
     got = s.getReal([vr["right.Fy"], vr["left.Fz"]])
     ref = evaluate({"ws.y": 0.003})
-    assert got == [pytest.approx(ref["right.Fy"], rel=1e-12), pytest.approx(ref["left.Fz"], rel=1e-12)]
+    assert got == [pytest.approx(ref[n], rel=1e-12) for n in ("right.Fy", "left.Fz")]
     s.terminate()
     s.freeInstance()
     me_dir, _ = _unzip(dynamics_fmu[0], root / "dynamics")

@@ -322,7 +322,8 @@ def build(out_dir, progress=None, sanitize=False, **build_options):
         _link([SOURCES / "wrdyn_fmu.c"], tmp, so, sanitize)
         facts["win64"] = "skipped: sanitizer build" if sanitize else _win64(
             ir, native, tmp, fmu_root, guid, block)
-        facts["image_segments"] = len(write_image(block, fmu_root / "resources" / "wrdyn_image.bin", guid))
+        image = fmu_root / "resources" / "wrdyn_image.bin"
+        facts["image_segments"] = len(write_image(block, image, guid))
         for f in ("wrdyn_fmu.c", "numba_support.c") + HEADERS:
             shutil.copy(SOURCES / f, fmu_root / "sources" / f)
         info = (f"{ws.wheel.name} on {ws.rail.name}, gauge {ws.gauge} m, back-to-back "
@@ -417,7 +418,8 @@ def build_dynamics(out_dir, model="wheelset", progress=None, speed=30.0, sanitiz
         root, so = _tree(tmp, ME_ID)
         log("linking the FMI 2.0 Model Exchange wrapper (gcc)")
         _link([SOURCES / "wrdyn_me.c"], tmp, so, sanitize)
-        facts["image_segments"] = len(write_image(block, root / "resources" / "wrdyn_image.bin", guid))
+        image = root / "resources" / "wrdyn_image.bin"
+        facts["image_segments"] = len(write_image(block, image, guid))
         for f in ("wrdyn_me.c", "numba_support.c") + HEADERS:
             shutil.copy(SOURCES / f, root / "sources" / f)
         info = (f"{model} dynamics (Hertz + FASTSIM, geometry table) on {ws.wheel.name} / "
