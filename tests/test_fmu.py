@@ -138,16 +138,20 @@ def test_c_host_dlopen_1e5_steps(fmu, tmp_path):
         assert st == r["status"] == 0
 
 
-def _slave(fmu, name="a"):
-    so, res, guid = unpacked(fmu)
+def _slave(fmu, name="a", so=None, integers=None):
+    """An initialised FMU2Slave of the built FMU and its value references by name;
+    ``integers`` {name: value} are set in initialization mode."""
+    so = unpacked(fmu)[0] if so is None else so
     md = fmpy.read_model_description(str(fmu[0]))
     s = FMU2Slave(guid=md.guid, unzipDirectory=str(so.parents[2]),
                   modelIdentifier=md.coSimulation.modelIdentifier, instanceName=name)
     s.instantiate()
     s.setupExperiment(startTime=0.0)
     s.enterInitializationMode()
-    s.exitInitializationMode()
     vr = {v.name: v.valueReference for v in md.modelVariables}
+    if integers:
+        s.setInteger([vr[k] for k in integers], list(integers.values()))
+    s.exitInitializationMode()
     return s, vr
 
 
@@ -231,19 +235,9 @@ def test_two_fmus_with_different_profiles_do_not_interfere(fmu, uic_fmu):
     symbols) loaded by fmpy in one process, their steps interleaved: each gives
     wrdyn.solve_contacts' forces on its own wheelset (Hertz + FASTSIM, online geometry), and
     their contact points differ."""
-    slaves = []
-    for f, name in ((fmu, "cn"), (uic_fmu, "uic")):
-        so, _, _ = extract(f[0], f[2] / "unpacked")
-        md = fmpy.read_model_description(str(f[0]))
-        s = FMU2Slave(guid=md.guid, unzipDirectory=str(so.parents[2]),
-                      modelIdentifier=md.coSimulation.modelIdentifier, instanceName=name)
-        s.instantiate()
-        s.setupExperiment(startTime=0.0)
-        s.enterInitializationMode()
-        vr = {v.name: v.valueReference for v in md.modelVariables}
-        s.setInteger([vr["model"], vr["geometry"]], [1, 0])
-        s.exitInitializationMode()
-        slaves.append((s, vr))
+    slaves = [_slave(f, name, so=extract(f[0], f[2] / "unpacked")[0],
+                     integers={"model": 1, "geometry": 0})
+              for f, name in ((fmu, "cn"), (uic_fmu, "uic"))]
     wheelsets = [wheelset_from({}), wheelset_from(UIC)]
     forces = ["left.Fx", "left.Fy", "right.Fy", "right.Fz"]
     for k, y in enumerate((0.003, -0.002, 0.005, 0.001)):

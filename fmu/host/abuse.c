@@ -25,6 +25,7 @@
 
 #include "fmi2Functions.h"
 #include "wrdyn_uri.h"
+#include "host_rss.h"
 
 static int n_checks, n_fail, n_logs, quiet = 1;
 static char last_msg[2048], last_cat[64], last_name[64];
@@ -711,16 +712,6 @@ static void many_instances(void) {
     for (k = 0; k < 5; k++) MEA.FreeInstance(me[k]);
 }
 
-static long rss_kb(void) {
-    char line[256];
-    long kb = -1;
-    FILE *f = fopen("/proc/self/status", "r");
-    if (!f) return -1;
-    while (fgets(line, sizeof line, f))
-        if (strncmp(line, "VmRSS:", 6) == 0) { kb = atol(line + 6); break; }
-    fclose(f);
-    return kb;
-}
 
 static int soak(long n, int states) {
     long k, r1 = -1, r10 = -1;

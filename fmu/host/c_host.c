@@ -18,6 +18,7 @@
 #include <time.h>
 
 #include "fmi2Functions.h"
+#include "host_rss.h"
 
 static void logger(fmi2ComponentEnvironment env, fmi2String name, fmi2Status st,
                    fmi2String cat, fmi2String msg, ...) {
@@ -30,16 +31,6 @@ static void logger(fmi2ComponentEnvironment env, fmi2String name, fmi2Status st,
     va_end(ap);
 }
 
-static long rss_kb(void) {
-    char line[256];
-    long kb = -1;
-    FILE *f = fopen("/proc/self/status", "r");
-    if (!f) return -1;
-    while (fgets(line, sizeof line, f))
-        if (strncmp(line, "VmRSS:", 6) == 0) { kb = atol(line + 6); break; }
-    fclose(f);
-    return kb;
-}
 
 #define LOAD(name) fmi2##name##TYPE *name = (fmi2##name##TYPE *)dlsym(h, "fmi2" #name); \
     if (!name) { fprintf(stderr, "missing fmi2" #name "\n"); return 2; }
