@@ -86,6 +86,8 @@ def track_load(pt, sgn, dy_s, zc, fn, fx, fy, mz, out6):
 LOAD_TOL = 1e-4      # |Fz - Q| / Q at which the vertical balance of a wheel is accepted
 LOAD_ITER = 6        # load updates at most (one solve suffices on the tread, two at the flange)
 LOAD_SCALE = 0.01    # a load correction up to this fraction scales the solved points instead
+LOAD_MIN = 1e-3      # N: a smaller vertical load is none (no contact, zero forces); a load of
+#                      1e-300 N gave NaN forces with status ok (its patch underflows)
                      # of solving again: the creep forces go with Fn^(2/3) .. Fn, so scaling by
                      # f misses them by at most about |f - 1| / 3 of F (0.33 % at the limit)
 
@@ -159,7 +161,7 @@ def solve_side(pts, n, sgn, pose, prof, kind, model, force_mode, Q, creep, mu, m
     per-point results pout[n, PO_SIZE], wheel totals wout[WH_SIZE] (wout[WH_QN]: the normal
     load the points shared at the end [N]). A wheel none of whose
     points touches has status NO_CONTACT; one touching beyond its flange tip y_tip [m, wheel
-    profile] is DERAILED (its forces those of that contact).
+    profile] is DERAILED (its forces those of that contact); a load below LOAD_MIN is none.
 
     Under a load, the vertical force on the wheelset, normal AND tangential parts, carries Q:
     the normal load Qn shared by :func:`load_split` is updated as Qn <- Qn Q / Fz until
@@ -167,9 +169,12 @@ def solve_side(pts, n, sgn, pose, prof, kind, model, force_mode, Q, creep, mu, m
     contact the lateral creep force's vertical part is a third of Q and more). A last update
     within LOAD_SCALE scales the solved points (:func:`_scale_points`) instead of solving
     again: one solve on the tread, two at the flange."""
-    if n == 0:
+    if n == 0 or (force_mode and not Q >= LOAD_MIN):
         for k in range(WH_SIZE):
             wout[k] = 0.0
+        for i in range(n):
+            for k in range(pout.shape[1]):
+                pout[i, k] = 0.0
         wout[WH_STATUS] = NO_CONTACT
         return NO_CONTACT
     if force_mode:

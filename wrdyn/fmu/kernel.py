@@ -12,7 +12,7 @@ import math
 
 from ..kernels import kernel
 from ..kernels.status import BAD_INPUT, NO_CONTACT, OK
-from ..contact.wheel_kernels import WH_SIZE
+from ..contact.wheel_kernels import LOAD_MIN, WH_SIZE
 from ..contact.wheelset_kernels import wheel_outputs, wheelset_geometry, worse_status
 from .variables import INPUTS, OUTPUTS, REAL_PARAMETERS, WHEEL_REAL, limit_vectors
 
@@ -62,7 +62,8 @@ def fmu_step(inp, par, out, D, W, T):
     use_table = int(par[N_RP + 3]) == 1
     if (vx <= 0.0 or mu <= 0.0 or E <= 0.0 or nu < 0.0 or nu >= 0.5 or dx < 0.0
             or abs(yaw) > 0.2 or model < 0 or model > 3 or kind < 0 or kind > 2
-            or mode < 0 or mode > 1 or (mode == 0 and (q_left <= 0.0 or q_right <= 0.0))):
+            or mode < 0 or mode > 1
+            or (mode == 0 and not (q_left >= LOAD_MIN and q_right >= LOAD_MIN))):
         out[nos] = BAD_INPUT
         return BAD_INPUT
     r0 = cst[C_R0]
