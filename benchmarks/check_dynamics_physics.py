@@ -91,7 +91,13 @@ def hunting(t_end=3.0, speed=75.0, window=1.0):
         dq_e = np.interp(rc.t, re.t, smooth(re[w + "right.Fz"] - re[w + "left.Fz"], 200))
         new = (smooth(dq) - dq_e)[sel] / q0
         old = (smooth(dq + r0 * mass * ydd / b) - dq_e)[sel] / q0
+        sel_e = re.t >= t_end - window
+        dq_es = smooth(re[w + "right.Fz"] - re[w + "left.Fz"], 200)[sel_e]
         rows.append(dict(ws=w[:-1], amplitude=0.5 * float(np.ptp(rc[w + "dy_rail"][sel])),
+                         amplitude_e=0.5 * float(np.ptp(re[w + "dy_rail"][sel_e])),
+                         dq_amp=0.5 * float(np.ptp(smooth(dq)[sel])) / q0,
+                         dq_amp_old=0.5 * float(np.ptp(smooth(dq + r0 * mass * ydd / b)[sel])) / q0,
+                         dq_amp_e=0.5 * float(np.ptp(dq_es[10:-10])) / q0,
                          inertia=float(np.max(np.abs(r0 * mass * ydd[sel] / b))) / q0,
                          rms=float(np.sqrt(np.mean(new ** 2))), max=float(np.max(np.abs(new))),
                          rms_old=float(np.sqrt(np.mean(old ** 2))),
@@ -123,6 +129,11 @@ def main():
     for h in rows:
         print(f"{h['ws']:9s} {h['amplitude'] * 1e3:8.2f} {100 * h['inertia']:11.2f} {100 * h['rms']:6.2f}"
               f" {100 * h['max']:6.2f} {100 * h['rms_old']:15.2f} {100 * h['max_old']:8.2f}")
+    print("the same cycle's amplitudes (the runs drift apart in phase, so compare amplitudes too):")
+    print(f"{'wheelset':9s} {'dy mm':>6s} {'dy el. mm':>9s} {'dQ amp %':>9s} {'w/o inertia':>11s} {'elastic':>8s}")
+    for h in rows:
+        print(f"{h['ws']:9s} {h['amplitude'] * 1e3:6.2f} {h['amplitude_e'] * 1e3:9.2f}"
+              f" {100 * h['dq_amp']:9.2f} {100 * h['dq_amp_old']:11.2f} {100 * h['dq_amp_e']:8.2f}")
     print(f"wall: constraint {wc:.1f} s, elastic {we:.1f} s")
 
 if __name__ == "__main__":
