@@ -5,9 +5,10 @@ import numpy as np
 import pytest
 from hypothesis import HealthCheck, settings
 
-# hypothesis: 1000 examples per test unless a test sets its own (CI); 20000 with
-# ``pytest --hypothesis-profile=long``
-settings.register_profile("ci", max_examples=1000, deadline=None,
+# hypothesis: 1000 examples per test unless a test sets its own, the same ones every run
+# (CI: a run fails for the code, not for the draw); 20000 fresh ones with
+# ``pytest --hypothesis-profile=long`` to look for new faults
+settings.register_profile("ci", max_examples=1000, deadline=None, derandomize=True,
                           suppress_health_check=[HealthCheck.too_slow])
 settings.register_profile("long", max_examples=20000, deadline=None,
                           suppress_health_check=[HealthCheck.too_slow])
