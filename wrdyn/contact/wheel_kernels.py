@@ -86,10 +86,10 @@ def track_load(pt, sgn, dy_s, zc, fn, fx, fy, mz, out6):
 LOAD_TOL = 1e-4      # |Fz - Q| / Q at which the vertical balance of a wheel is accepted
 LOAD_ITER = 6        # load updates at most (one solve suffices on the tread, two at the flange)
 LOAD_SCALE = 0.01    # a load correction up to this fraction scales the solved points instead
-LOAD_MIN = 1e-3      # N: a smaller vertical load is none (no contact, zero forces); a load of
-#                      1e-300 N gave NaN forces with status ok (its patch underflows)
                      # of solving again: the creep forces go with Fn^(2/3) .. Fn, so scaling by
                      # f misses them by at most about |f - 1| / 3 of F (0.33 % at the limit)
+LOAD_MIN = 1e-3      # N: a smaller vertical load is none (no contact, zero forces); a load of
+                     # 1e-300 N gave NaN forces with status ok (its patch underflows)
 
 
 @kernel

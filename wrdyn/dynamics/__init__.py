@@ -13,6 +13,6 @@ from .results import Result
 from .analysis import (bifurcation, critical_speed, eigenvalues, linear_equivalent, linearised,
                        quasi_static, summary)
 
-__all__ = ["quasi_static", "LinearCreep", "LinearGeometry", "WheelsetModel", "preset", "Track", "Irregularity",
+__all__ = ["LinearCreep", "LinearGeometry", "WheelsetModel", "preset", "Track", "Irregularity",
            "spectrum", "simulate", "nadal_limit", "Result", "eigenvalues", "critical_speed",
-           "bifurcation", "linearised", "linear_equivalent", "summary"]
+           "bifurcation", "linearised", "linear_equivalent", "quasi_static", "summary"]

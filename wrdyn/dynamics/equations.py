@@ -188,13 +188,20 @@ def _preload_moments(body, pose, off, P, i, j, u, gf):
 
 
 @kernel
-def _main_arm(pts2, npts, side, d):
-    """Lateral arm [m] from the wheelset centre to wheel ``side``'s main contact point (its
-    smallest gap), the wheel solved at shift d from its rail; -1 when it has no point."""
+def _main_point(pts2, npts, side):
+    """Index of wheel ``side``'s main contact point (its smallest gap); -1 when it has none."""
     best = -1
     for i in range(npts[side]):
         if best < 0 or pts2[side, i, PT_GAP] < pts2[side, best, PT_GAP]:
             best = i
+    return best
+
+
+@kernel
+def _main_arm(pts2, npts, side, d):
+    """Lateral arm [m] from the wheelset centre to wheel ``side``'s main contact point, the
+    wheel solved at shift d from its rail; -1 when it has no point."""
+    best = _main_point(pts2, npts, side)
     if best < 0:
         return -1.0
     return pts2[side, best, PT_Y] + (d if side == 0 else -d)
@@ -368,14 +375,13 @@ def rhs(t, x, S, dx, rec):
         r0 = wsp[w, W_R0]
         omega = V / r0 + vel[b, C_PITCH]
         hy = wsp[w, W_IYY] * omega
-        # gyroscopic moments from the rates against the ground: the track frame turns at
-        # -V k in yaw and V dc/ds in roll
-        yaw_rate = vel[b, C_YAW] - V * tv[CH_CURV]
+        # the rates against the ground (the contact's yaw rate, the gyroscopic moments): the
+        # track frame turns at -V k in yaw and V dc/ds in roll
+        vyaw = vel[b, C_YAW] - V * tv[CH_CURV]
         roll_rate = vel[b, C_ROLL] + V * td[CH_CANT]
         dy = pose[b, C_Y] - tv[CH_ALIGN]
         yaw = pose[b, C_YAW] - td[CH_ALIGN]
         vy = vel[b, C_Y] - V * td[CH_ALIGN]
-        vyaw = yaw_rate
         r = rec[w]
         slot = w * 2 * MAX_POINTS if W[12][13].shape[0] >= (w + 1) * 2 * MAX_POINTS else -1
         vroll = vel[b, C_ROLL] - V * td[CH_CROSS]
@@ -388,10 +394,10 @@ def rhs(t, x, S, dx, rec):
                                  vyaw, omega, 0.0, 0.0, int(wsp[w, W_MODEL]),
                                  int(wsp[w, W_GAP]), wsp[w, W_MU], D, W, r, slot, qrat[w])
             gf[b, C_Z] += r[2] + r[PER_WHEEL + 2] - wsp[w, W_LOAD]
-            gf[b, C_ROLL] += r[3] + r[PER_WHEEL + 3] + yaw_rate * hy
+            gf[b, C_ROLL] += r[3] + r[PER_WHEEL + 3] + vyaw * hy
         else:
             vz = vel[b, C_Z] - V * td[CH_VERT]
-            mx = gf[b, C_ROLL] + yaw_rate * hy
+            mx = gf[b, C_ROLL] + vyaw * hy
             st = _constraint_forces(wsp, w, pts2, npts, geo, dy, tv[CH_GAUGE], yaw, V, vy, vz,
                                     vroll, vyaw, omega, wsp[w, W_LOAD] - gf[b, C_Z],
                                     gf[b, C_Y], mx, D, W, r, slot, qrat)
@@ -400,10 +406,7 @@ def rhs(t, x, S, dx, rec):
         r[R_YAW] = yaw
         if wsp[w, W_CONTACT] != LINEAR:
             for side in range(2):
-                best = -1
-                for i in range(npts[w, side]):
-                    if best < 0 or pts2[w, side, i, PT_GAP] < pts2[w, side, best, PT_GAP]:
-                        best = i
+                best = _main_point(pts2[w], npts[w], side)
                 r[R_SL + side] = pts2[w, side, best, PT_S] if best >= 0 else 0.0
         gf[b, C_Y] += r[1] + r[PER_WHEEL + 1]
         gf[b, C_YAW] += r[5] + r[PER_WHEEL + 5] - roll_rate * hy
