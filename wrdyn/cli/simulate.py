@@ -55,9 +55,14 @@ def add_parser(sub, wheelset_args):
                         "(default: the vehicle's, table)")
     p.add_argument("--mu", type=float, default=None,
                    help="friction coefficient (default: the vehicle's; the presets: 0.3)")
-    p.add_argument("--method", choices=("auto", "rk4", "dopri5", "ros2"), default="auto",
-                   help="integrator (%(default)s)")
-    p.add_argument("--dt", type=float, default=None, help="RK4 step [s] (1e-3)")
+    p.add_argument("--method", choices=("auto", "rk4", "dopri5", "ros2", "imex"), default="auto",
+                   help="integrator (%(default)s): rk4 fixed step, every stage solves the "
+                        "contact; dopri5 and ros2 adaptive; imex adaptive with one contact "
+                        "solve per step and the creep forces implicit (docs/dynamics.md); "
+                        "summary.json's info counts the contact solves per wheel per second")
+    p.add_argument("--dt", type=float, default=None,
+                   help="RK4 step, or the adaptive methods' first step [s] (RK4: 2e-3 or less "
+                        "at low speed; imex: 1e-3)")
     p.add_argument("--initial-y-mm", type=float, default=1.0,
                    help="initial lateral offset of the (first) wheelset [mm] (%(default)s)")
     p.add_argument("--stop-on-event", action="store_true",

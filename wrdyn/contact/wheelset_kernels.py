@@ -96,9 +96,11 @@ def wheelset_geometry(geo_mode, force_mode, dy, yaw, z, roll, dg, D, W, tspec, t
         if geo_mode == 1 and table_geometry(tspec, thead, tpts, dy, yaw, pts2, npts, geo):
             if dg == 0.0:
                 return OK
+            # each wheel's points at its own shift; the table's geo[0:6] of that shift go
+            # to a scratch row of six or more (r2 holds two: writing there overran it)
             for side in range(2):
                 d = dy + 0.5 * dg if side == 0 else dy - 0.5 * dg
-                if table_geometry(tspec, thead, tpts, d, yaw, tmp2, ntmp, r2):
+                if table_geometry(tspec, thead, tpts, d, yaw, tmp2, ntmp, wgeo[0]):
                     npts[side] = ntmp[side]
                     for i in range(ntmp[side]):
                         for f in range(pts2.shape[2]):

@@ -76,6 +76,20 @@ FD_S = 0.05          # m, difference of the track offsets for their rates
 #: load), at most ROLL_ITER extra contact solves
 ROLL_TOL = 2.5e-3
 ROLL_ITER = 3
+#: the local contact model of a wheelset on the contact constraint (dw's lm, used by the
+#: imex integrator): its inputs u (lateral shift and yaw against the rails [m, rad], their
+#: rates [m/s, rad/s], the wheel spin [rad/s], the speed [m/s], the vertical load carried
+#: [N], the lateral force and roll moment of everything else [N, N m], the gauge widening
+#: [m]; on the constraint, the roll and vertical rates follow from the shift and yaw rates
+#: through the geometry) and its outputs o
+#: (the contact's lateral force, yaw and pitch moments on the wheelset [N, N m, N m])
+U_DY, U_YAW, U_VY, U_VYAW, U_OMEGA, U_V, U_Q, U_FY, U_MX, U_GAUGE = range(10)
+N_U = 10
+O_FY, O_MZ, O_MY = range(3)
+N_O = 3
+#: lm's mode: every contact solved; the local model in place of the solve; solved with the
+#: inputs moved by du (difference quotients)
+LM_SOLVE, LM_LINEAR, LM_PERTURBED = 0, 1, 2
 
 
 @kernel
@@ -263,7 +277,9 @@ def rhs(t, x, S, dx, rec):
     (:func:`wrdyn.contact.point_kernels.solve_point_any`)."""
     (body, dof, elem, wsp, vt, tspec, ch, gmode, tabspec, tabhead, tabpts, D, W, dw) = S
     zc0 = D[6][3]        # the centred wheelset's height (the FMU data's constants)
-    pose, vel, off, offr, gf, tv, td, tv2, td2, u, ud, geo, pts2, npts, qrat, mcode = dw
+    pose, vel, off, offr, gf, tv, td, tv2, td2, u, ud, geo, pts2, npts, qrat, lm, mcode = dw
+    mode, u0, o0, B, ucur, ocur, du = lm
+    lmode = mode[0]
     nb = body.shape[0]
     nq = (x.shape[0] - 1) // 2
     V, Vdot = speed_at(vt, t)
@@ -401,10 +417,50 @@ def rhs(t, x, S, dx, rec):
             gf[b, C_ROLL] += r[3] + r[PER_WHEEL + 3] + vyaw * hy
         else:
             vz = vel[b, C_Z] - V * td[CH_VERT]
-            mx = gf[b, C_ROLL] + vyaw * hy
-            st = _constraint_forces(wsp, w, pts2, npts, geo, dy, tv[CH_GAUGE], yaw, V, vy, vz,
-                                    vroll, vyaw, omega, wsp[w, W_LOAD] - gf[b, C_Z],
-                                    gf[b, C_Y], mx, D, W, r, slot, qrat, mcode[w])
+            uc = ucur[w]
+            uc[U_DY] = dy
+            uc[U_YAW] = yaw
+            uc[U_VY] = vy
+            uc[U_VYAW] = vyaw
+            uc[U_OMEGA] = omega
+            uc[U_V] = V
+            uc[U_Q] = wsp[w, W_LOAD] - gf[b, C_Z]
+            uc[U_FY] = gf[b, C_Y]
+            uc[U_MX] = gf[b, C_ROLL] + vyaw * hy
+            uc[U_GAUGE] = tv[CH_GAUGE]
+            if lmode == LM_LINEAR:
+                # the step's local model of this wheelset's contact (the imex integrator's
+                # stages): o = o0 + B (u - u0), no contact solve
+                for k in range(N_O):
+                    acc = o0[w, k]
+                    for j in range(N_U):
+                        acc += B[w, k, j] * (uc[j] - u0[w, j])
+                    ocur[w, k] = acc
+                gf[b, C_Y] += ocur[w, O_FY]
+                gf[b, C_YAW] += ocur[w, O_MZ] - roll_rate * hy
+                gf[b, C_PITCH] += ocur[w, O_MY] + wsp[w, W_TORQUE]
+                continue
+            if lmode == LM_PERTURBED:
+                # a difference quotient's evaluation: the inputs moved by du[w]
+                for j in range(N_U):
+                    uc[j] += du[w, j]
+                if du[w, U_DY] != 0.0 or du[w, U_YAW] != 0.0 or du[w, U_GAUGE] != 0.0:
+                    wheelset_geometry(gmode, True, uc[U_DY], uc[U_YAW],
+                                      pose[b, C_Z] - tv[CH_VERT],
+                                      pose[b, C_ROLL] - tv[CH_CROSS], uc[U_GAUGE], D, W, tabspec,
+                                      tabhead, tabpts, pts2[w], npts[w], geo[w], pts2[nw],
+                                      npts[nw])
+                # the constraint's roll and vertical rates (as in the geometry loop above)
+                g = geo[w]
+                vyr = vel[b, C_YAW] + du[w, U_VYAW]
+                vroll = g[2] * uc[U_VY] + g[3] * vyr
+                vz = g[4] * uc[U_VY] + g[5] * vyr
+            st = _constraint_forces(wsp, w, pts2, npts, geo, uc[U_DY], uc[U_GAUGE], uc[U_YAW],
+                                    uc[U_V], uc[U_VY], vz, vroll, uc[U_VYAW], uc[U_OMEGA],
+                                    uc[U_Q], uc[U_FY], uc[U_MX], D, W, r, slot, qrat, mcode[w])
+            ocur[w, O_FY] = r[1] + r[PER_WHEEL + 1]
+            ocur[w, O_MZ] = r[5] + r[PER_WHEEL + 5]
+            ocur[w, O_MY] = r[4] + r[PER_WHEEL + 4]
         worst = max(worst, st)
         r[R_DY] = dy
         r[R_YAW] = yaw

@@ -26,8 +26,11 @@ import math
 
 from ..kernels import inline_kernel, kernel
 from ..kernels.status import DERAILED, NO_CONTACT
-from .contact import PER_WHEEL, R_ROLL, R_STATUS, R_Z
-from .equations import rhs
+from .contact import PER_WHEEL, R_MODEL, R_ROLL, R_SL, R_STATUS, R_Z
+from .track import CH_GAUGE
+from .equations import (LM_LINEAR, LM_PERTURBED, LM_SOLVE, N_O, N_U, O_MY, O_MZ, U_DY, U_FY,
+                        U_GAUGE, U_MX, U_OMEGA, U_Q, U_V, U_VY, U_VYAW, U_YAW, W_B, W_FREE, W_LOAD, W_MU,
+                        W_R0, rhs)
 
 LIFT = 0.01
 RISE = 5e-3       # m, wheel lift above the rail that counts as flange climb (EN 14363's
@@ -299,6 +302,8 @@ def ros2(t0, t_end, h0, h_max, rtol, atol, x, S, dt_out, T, X, R, rec, rec2, wk,
             jacobian(t, x, S, f0, J, xt, ft, rec2)
             njac += 1
             since = 0
+        lin_last = -1.0
+        h_last = h
         while True:
             h = min(h, t_end - t, h_max)
             for r in range(n):
@@ -342,3 +347,400 @@ def ros2(t0, t_end, h0, h_max, rtol, atol, x, S, dt_out, T, X, R, rec, rec2, wk,
             if h < 1e-12 or acc + rej >= max_steps:
                 return nrec, ST_STEP, acc, rej, njac
     return nrec, ST_DONE, acc, rej, njac
+
+
+# The stages: Hairer and Wanner's L-stable 4-stage Rosenbrock method of order 4 with an
+# embedded order-3 solution (Solving ODEs II, 1996, IV.7, Table 7.2, gamma = 0.57282, e4 =
+# -1.093502252409163), its coefficients generated from their design equations (7.15-7.22;
+# benchmarks/rosenbrock_tableau.py checks them). alpha (RW_A), gamma (RW_G below the diagonal,
+# RW_GAMMA on it), b, embedded b (RW_E). Why this one: on Wickens' wheelset near its critical
+# speed (hunting at 62 rad/s) a 5 ms step damps the oscillation by 0.005 1/s (0.4 % of the
+# growth rate there); ROS2 and the order-3 L-stable methods (ROS34PW2, RODAS3) damp 0.04-0.15
+# 1/s, which is 3-10 % of it. Its fourth stage is evaluated where its third is (alpha's rows
+# equal), so a step takes three evaluations of the local model, the first being the solve.
+RW_GAMMA = 0.57282
+RW_A = ((0.0, 0.0, 0.0), (1.14564, 0.0, 0.0), (0.5209220954472236, 0.1342947683683663, 0.0),
+        (0.5209220954472236, 0.1342947683683663, 0.0))
+RW_G = ((0.0, 0.0, 0.0), (-2.342013891319234, 0.0, 0.0),
+        (-0.027359803566461338, 0.21380314735850942, 0.0),
+        (-0.25909062216448764, -0.19059462272996697, -0.22803686381559007))
+RW_B = (0.324535747628317, 0.049084292146666146, 0.0, 0.6263799602250169)
+RW_E = (0.029122678834821558, -0.0945141378842402, -0.18736846140061503, 1.2527599204500337)
+RW_C = (0.0, 1.14564, 0.6552168638155899, 0.6552168638155899)
+RW_EXP = 0.25            # the embedded solution's order + 1 = 4
+
+
+# imex: counters and state kept in cnt[N_CNT] across calls (a run in chunks keeps its model)
+(C_ACC, C_REJ, C_SOLVES, C_MODELS, C_JACS, C_LINREJ, C_STAGES, C_H, C_READY, C_SINCE) = range(10)
+N_CNT = 10
+#: a contact-point jump [m] on a wheel's profile between two steps that refreshes the local
+#: contact model (a new point, flange contact)
+JUMP = 1e-3
+H_JUMP = 1e-3    # s, the longest step accepted across a change of the contact
+DEBUG = False
+JUMP_RATIO = 20.0  # a model error this many times the smooth prediction is a jump
+H_FLOOR = 1e-6   # s, the shortest step: accepted on a fresh model whatever its error
+
+
+@kernel
+def _input_steps(wsp, V, j, w):
+    """Forward-difference step of input j of wheelset w's local contact model (equations'
+    U_*), small against the inputs' working ranges and within one cell of the geometry table
+    for the shift and yaw (0.05 mm x 5 mrad)."""
+    if j == U_DY or j == U_YAW or j == U_GAUGE:
+        return 2e-5
+    if j == U_VY:
+        return 1e-4 * V
+    if j == U_VYAW:
+        return 1e-4 * V / wsp[w, W_B]
+    if j == U_OMEGA:
+        return 1e-4 * V / wsp[w, W_R0]
+    if j == U_Q:
+        return 1e-3 * wsp[w, W_LOAD]
+    if j == U_FY:
+        return 1e-3 * wsp[w, W_LOAD]
+    if j == U_MX:
+        return 1e-3 * wsp[w, W_LOAD] * wsp[w, W_B]
+    return 0.0
+
+
+@kernel
+def _input_scale(wsp, V, j, w):
+    """The scale of input j in the secant (Broyden) update's norm: a typical change over a
+    step."""
+    if j == U_DY or j == U_YAW or j == U_GAUGE:
+        return 1e-4
+    if j == U_VY:
+        return 1e-3 * V
+    if j == U_VYAW:
+        return 1e-3 * V / wsp[w, W_B]
+    if j == U_OMEGA or j == U_V:
+        return 1e-3 * V / (wsp[w, W_R0] if j == U_OMEGA else 1.0)
+    if j == U_Q or j == U_FY:
+        return 1e-2 * wsp[w, W_LOAD]
+    return 1e-2 * wsp[w, W_LOAD] * wsp[w, W_B]
+
+
+@kernel
+def _output_scale(wsp, w, k):
+    """mu Q of the wheelset (axle load), times the half contact distance for the yaw moment
+    and the rolling radius for the pitch moment [N, N m]."""
+    f = max(wsp[w, W_MU], 0.05) * wsp[w, W_LOAD]
+    if k == O_MZ:
+        return f * wsp[w, W_B]
+    if k == O_MY:
+        return f * wsp[w, W_R0]
+    return f
+
+
+@kernel
+def local_model(t, x, S, f0, rec2):
+    """Fill each wheelset's local contact model B = do/du (equations' lm) at (t, x) by forward
+    differences of the contact solve, one input at a time for every wheelset at once (a
+    wheelset's inputs do not depend on another's); u0, o0 must hold the solve at (t, x).
+    The speed's column is left to the secant updates; the spin's is filled only for free
+    axles, the gauge's only on a track with a gauge irregularity. Returns the number of solves."""
+    lm = S[13][15]
+    mode, u0, o0, B, ucur, ocur, du = lm
+    wsp = S[3]
+    nw = wsp.shape[0]
+    free = False
+    for w in range(nw):
+        if wsp[w, W_FREE] != 0.0:
+            free = True
+    ch = S[6]
+    gauge = False
+    for k in range(ch.shape[1]):
+        if ch[CH_GAUGE, k] != 0.0:
+            gauge = True
+            break
+    solves = 0
+    for j in range(N_U):
+        if j == U_V or (j == U_OMEGA and not free) or (j == U_GAUGE and not gauge):
+            for w in range(nw):
+                for k in range(N_O):
+                    B[w, k, j] = 0.0
+            continue
+        for w in range(nw):
+            for i in range(N_U):
+                du[w, i] = 0.0
+            du[w, j] = _input_steps(wsp, u0[w, U_V], j, w)
+        mode[0] = LM_PERTURBED
+        rhs(t, x, S, f0, rec2)
+        mode[0] = LM_SOLVE
+        solves += 1
+        for w in range(nw):
+            for k in range(N_O):
+                B[w, k, j] = (ocur[w, k] - o0[w, k]) / du[w, j]
+            du[w, j] = 0.0
+    return solves
+
+
+@kernel
+def _keep_point(S, f0, rec):
+    """u0, o0 = the solve just made (ucur, ocur)."""
+    mode, u0, o0, B, ucur, ocur, du = S[13][15]
+    for w in range(u0.shape[0]):
+        for j in range(N_U):
+            u0[w, j] = ucur[w, j]
+        for k in range(N_O):
+            o0[w, k] = ocur[w, k]
+
+
+@kernel
+def _mismatch(S):
+    """The local model's error at the solve just made, max over wheelsets and outputs of
+    |o - (o0 + B (u - u0))| / (mu Q scale); and the secant update of B (Broyden's good
+    update in the scaled norm of _input_scale), applied by _secant."""
+    mode, u0, o0, B, ucur, ocur, du = S[13][15]
+    wsp = S[3]
+    worst = 0.0
+    for w in range(u0.shape[0]):
+        for k in range(N_O):
+            pred = o0[w, k]
+            for j in range(N_U):
+                pred += B[w, k, j] * (ucur[w, j] - u0[w, j])
+            e = abs(ocur[w, k] - pred) / _output_scale(wsp, w, k)
+            worst = max(worst, e)
+    return worst
+
+
+@kernel
+def _secant(S):
+    mode, u0, o0, B, ucur, ocur, du = S[13][15]
+    wsp = S[3]
+    for w in range(u0.shape[0]):
+        V = u0[w, U_V]
+        nn = 0.0
+        for j in range(N_U):
+            sc = _input_scale(wsp, V, j, w)
+            nn += ((ucur[w, j] - u0[w, j]) / sc) ** 2
+        if nn <= 1e-30:
+            continue
+        for k in range(N_O):
+            r = ocur[w, k] - o0[w, k]
+            for j in range(N_U):
+                r -= B[w, k, j] * (ucur[w, j] - u0[w, j])
+            for j in range(N_U):
+                sc = _input_scale(wsp, V, j, w)
+                B[w, k, j] += r * (ucur[w, j] - u0[w, j]) / (sc * sc * nn)
+
+
+@kernel
+def _contact_changed(rec, rec2, npts, saved):
+    """How the contact differs between the two records: 2 when a wheel's model (auto's
+    switch) or its main contact point (a jump beyond JUMP on the profile: flange contact)
+    changed, 1 when only its number of contact points did (npts against saved[2 w + side]),
+    0 when neither."""
+    change = 0
+    for w in range(rec.shape[0]):
+        for side in range(2):
+            o = side * PER_WHEEL
+            if rec[w, o + R_MODEL] != rec2[w, o + R_MODEL]:
+                return 2
+            if npts[w, side] != saved[2 * w + side] or \
+                    abs(rec[w, R_SL + side] - rec2[w, R_SL + side]) > JUMP:
+                change = 1
+    return change
+
+
+@kernel
+def _save_points(npts, nw, saved):
+    for w in range(nw):
+        for side in range(2):
+            saved[2 * w + side] = npts[w, side]
+
+
+@inline_kernel
+def imex(t0, t_end, h0, h_max, rtol, atol, ftol, x, S, dt_out, T, X, R, rec, rec2, wk, J, Wm,
+         piv, ev, qstat, nadal, stop, last, max_steps, jac_every, cnt):
+    """One contact solve per step (see the module doc): returns (records, outcome); the
+    counters and the step size in cnt."""
+    n = x.shape[0]
+    f0, xt, ft, xn, fn, saved = wk[0], wk[1], wk[2], wk[3], wk[4], wk[5]
+    ks = wk[6:10]            # the four stages
+    mode = S[13][15][0]
+    npts = S[13][13]
+    nw = rec.shape[0]
+    t = t0
+    h = min(cnt[C_H] if cnt[C_H] > 0.0 else h0, h_max)
+    nrec = 0
+    t_next = t0
+    mode[0] = LM_SOLVE
+    rhs(t, x, S, f0, rec)
+    cnt[C_SOLVES] += 1
+    _keep_point(S, f0, rec)
+    _save_points(npts, nw, saved)
+    if cnt[C_READY] == 0.0:
+        cnt[C_SOLVES] += local_model(t, x, S, ft, rec2)
+        cnt[C_MODELS] += 1
+        cnt[C_SINCE] = jac_every
+        cnt[C_READY] = 1.0
+    fresh = True
+    lin_acc = 0.0
+    h_acc = 0.0
+    jumps = 0
+    while True:
+        event = _events(t, rec, qstat, nadal, ev, last)
+        done = t >= t_end - 1e-12 * max(1.0, abs(t_end))
+        if t >= t_next - 1e-12 * max(1.0, abs(t)) or done or (event and stop):
+            if nrec >= T.shape[0]:
+                cnt[C_H] = h
+                return nrec, ST_FULL
+            _store(nrec, t, x, rec, T, X, R)
+            nrec += 1
+            t_next = t + dt_out
+        if done or (event and stop):
+            cnt[C_H] = h
+            return nrec, ST_EVENT if (event and stop) else ST_DONE
+        if cnt[C_ACC] + cnt[C_REJ] >= max_steps:
+            return nrec, ST_STEP
+        if cnt[C_SINCE] >= jac_every:
+            mode[0] = LM_LINEAR
+            jacobian(t, x, S, f0, J, xt, ft, rec2)
+            mode[0] = LM_SOLVE
+            cnt[C_STAGES] += n
+            cnt[C_JACS] += 1
+            cnt[C_SINCE] = 0
+        lin_last = -1.0
+        h_last = h
+        while True:
+            h = min(h, t_end - t, h_max)
+            for r in range(n):
+                for c in range(n):
+                    Wm[r, c] = -RW_GAMMA * h * J[r, c]
+                Wm[r, r] += 1.0
+            if not _lu(Wm, piv, n):
+                return nrec, ST_STEP
+            # the Rosenbrock stages on the local model: stage 1 the solve at (t, x), the others
+            # the model; k_i = W^-1 (h f(x + sum_j A_ij k_j) + h J sum_j G_ij k_j),
+            # W = I - h gamma J; stage 4's f is stage 3's (kept in fn)
+            for i in range(4):
+                if i == 0:
+                    for k in range(n):
+                        ft[k] = f0[k]
+                elif i == 3:
+                    for k in range(n):
+                        ft[k] = fn[k]
+                else:
+                    for k in range(n):
+                        acc = x[k]
+                        for j in range(i):
+                            acc += RW_A[i][j] * ks[j, k]
+                        xt[k] = acc
+                    mode[0] = LM_LINEAR
+                    rhs(t + RW_C[i] * h, xt, S, ft, rec2)
+                    mode[0] = LM_SOLVE
+                    cnt[C_STAGES] += 1
+                    if i == 2:
+                        for k in range(n):
+                            fn[k] = ft[k]
+                if i > 0:
+                    # xt = sum_j G_ij k_j, then ft += J xt
+                    for k in range(n):
+                        acc = 0.0
+                        for j in range(i):
+                            acc += RW_G[i][j] * ks[j, k]
+                        xt[k] = acc
+                    for r in range(n):
+                        acc = 0.0
+                        for c in range(n):
+                            acc += J[r, c] * xt[c]
+                        ft[r] += acc
+                for k in range(n):
+                    ks[i, k] = h * ft[k]
+                _lu_solve(Wm, piv, ks[i], n)
+            err = 0.0
+            for k in range(n):
+                e = 0.0
+                xv = x[k]
+                for j in range(4):
+                    xv += RW_B[j] * ks[j, k]
+                    e += (RW_B[j] - RW_E[j]) * ks[j, k]
+                xn[k] = xv
+                sc = atol[k] + rtol * max(abs(x[k]), abs(xv))
+                err += (e / sc) ** 2
+            err = math.sqrt(err / n)
+            if not math.isfinite(err):
+                err = 1e10
+            lin = 0.0
+            if err <= 1.0:
+                # the one contact solve of the step, at its end: it checks the local model
+                # and is the next step's first stage
+                rhs(t + h, xn, S, fn, rec2)
+                cnt[C_SOLVES] += 1
+                lin = _mismatch(S) / ftol
+                if not math.isfinite(lin):
+                    lin = 1e10
+            change = 0
+            jump = False
+            if err <= 1.0:
+                change = _contact_changed(rec, rec2, npts, saved)
+                # a model error that does not shrink with the step is a jump of the forces
+                # (the geometry table's nearest-node cells, a point appearing)
+                # a model error far above what the last step's predicts (errors of a smooth
+                # model grow as h^2), or one that does not shrink with the step, is a jump
+                # of the forces (the geometry table's nearest-node cells, a point appearing)
+                pred = lin_acc * (h / h_acc) ** 2 if h_acc > 0.0 else 1.0
+                jump = change > 0 or (lin > 1.0 and lin > JUMP_RATIO * max(pred, 0.05)) or \
+                    (lin > 1.0 and lin_last > 1.0 and lin > 0.7 * lin_last and h < 0.5 * h_last)
+                lin_last = lin
+                h_last = h
+            # a step across a jump of the forces is accepted once it is short (H_JUMP): the
+            # creep damping forgets the jump's timing error within milliseconds
+            accept = err <= 1.0 and (lin <= 1.0 or (jump and h <= H_JUMP)
+                                     or (fresh and h <= H_FLOOR))
+            worst = max(err, lin)
+            if DEBUG:
+                print(t, h, err, lin, change, jump, accept, fresh)
+            if accept:
+                if lin <= 1.0:
+                    _secant(S)
+                    lin_acc = lin
+                    h_acc = h
+                    jumps = 0
+                else:
+                    jumps += 1
+                for k in range(n):
+                    x[k] = xn[k]
+                    f0[k] = fn[k]
+                for w in range(rec.shape[0]):
+                    for k in range(rec.shape[1]):
+                        rec[w, k] = rec2[w, k]
+                _keep_point(S, f0, rec)
+                _save_points(npts, nw, saved)
+                t += h
+                cnt[C_ACC] += 1
+                cnt[C_SINCE] += 1
+                fresh = False
+                # a model that misses twice in a row is stale, not crossing jumps
+                if change == 2 or jumps >= 2:
+                    jumps = 0
+                    cnt[C_SOLVES] += local_model(t, x, S, ft, rec2)
+                    cnt[C_MODELS] += 1
+                    cnt[C_SINCE] = jac_every
+                    fresh = True
+                h *= min(3.0, max(0.2, 0.8 * max(err, min(lin, 1.0)) ** -RW_EXP)) \
+                    if worst > 0.0 else 3.0
+                break
+            cnt[C_REJ] += 1
+            if jump:
+                h = min(0.5 * h, H_JUMP)
+            else:
+                h *= max(0.2, 0.8 * worst ** -RW_EXP)
+            if lin > 1.0 and not jump:
+                cnt[C_LINREJ] += 1
+                # the model at (t, x) is refreshed (its solve is still in u0, o0)
+                if not fresh:
+                    cnt[C_SOLVES] += local_model(t, x, S, ft, rec2)
+                    cnt[C_MODELS] += 1
+                    fresh = True
+                    mode[0] = LM_LINEAR
+                    jacobian(t, x, S, f0, J, xt, ft, rec2)
+                    mode[0] = LM_SOLVE
+                    cnt[C_STAGES] += n
+                    cnt[C_JACS] += 1
+                    cnt[C_SINCE] = 0
+            if h < 1e-12 or cnt[C_ACC] + cnt[C_REJ] >= max_steps:
+                return nrec, ST_STEP
+    return nrec, ST_DONE

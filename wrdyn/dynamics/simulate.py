@@ -11,12 +11,13 @@ from ..contact import wheel_kernels as wk
 from .contact import LINEAR, PER_WHEELSET
 from .equations import W_B, W_CONTACT, W_ELASTIC, W_F22, W_LOAD, W_MODEL, W_MU
 from . import checks
+from . import equations as eq
 from . import integrators as it
 from . import firstrun, views
 from .results import Result
 from .track import Track
 
-METHODS = ("auto", "rk4", "dopri5", "ros2")
+METHODS = ("auto", "rk4", "dopri5", "ros2", "imex")
 NADAL_FLANGE_ANGLE = 70.0      # deg, S1002 / P8 flange
 
 
@@ -119,6 +120,14 @@ def model_codes(model, thr, lean=True):
     return np.array(codes, dtype=np.int8 if lean else np.int64)
 
 
+def local_models(nw):
+    """The equations' lm: (mode[1], u0, o0, B, ucur, ocur, du) of the wheelsets' local
+    contact models (equations' U_* inputs, O_* outputs; the imex integrator's)."""
+    return (np.zeros(1, dtype=np.int64), np.zeros((nw, eq.N_U)), np.zeros((nw, eq.N_O)),
+            np.zeros((nw, eq.N_O, eq.N_U)), np.zeros((nw, eq.N_U)), np.zeros((nw, eq.N_O)),
+            np.zeros((nw, eq.N_U)))
+
+
 def system(model, speed, t_end, track, warm_start=True, table=None):
     """The tuple S of arrays the compiled equations take, and the state size (``table``: see
     :func:`table_arrays`)."""
@@ -134,7 +143,7 @@ def system(model, speed, t_end, track, warm_start=True, table=None):
           np.zeros((nb, 5)), np.zeros(6), np.zeros(6), np.zeros(6), np.zeros(6),
           np.zeros((5, 3)), np.zeros((3, 3)), np.zeros((nw, 6)),
           np.zeros((nw + 1, 2, wk.MAX_POINTS, gk.PT_SIZE)), np.zeros((nw + 1, 2), dtype=np.int64),
-          np.ones((nw, 2)), model_codes(model, W[10]))
+          np.ones((nw, 2)), local_models(nw), model_codes(model, W[10]))
     S = (body, dof, elem, wsp, vt, tspec, ch, gmode, tspec_g, thead, tpts, D, W, dw)
     return S, 2 * len(names) + 1
 
@@ -179,25 +188,35 @@ def choose_method(model, vt, method):
     return "dopri5" if linear else "rk4"
 
 
+IMEX_DT = 1e-3       # s, imex's first step
+IMEX_DT_MAX = 0.02   # s, imex's largest step
+IMEX_RTOL = 1e-3     # imex's relative tolerance of the state (ROS2's error estimate)
+IMEX_ATOL = (1e-6, 1e-4, 1e-2)   # m or rad, m/s or rad/s, m: imex's absolute tolerances
+IMEX_CONTACT_TOL = 1e-2          # the local contact model's error at a step's end, of mu Q
 RK4_DT = 2e-3        # s, the default RK4 step (within 0.3 % of a tight reference on the
                      # wheelset benchmark), reduced to 2 / creep_rate for stability
 
 
 def _chunk_args(method, a, b, h, rtol, atol, x, S, dt_out, T, X, R, rec, rec2, wkk, J, Wm, piv,
-                ev, qstat, nadal, stop, last, max_steps, jac_every):
+                ev, qstat, nadal, stop, last, max_steps, jac_every, h_max=0.05, ftol=1e-3,
+                cnt=None):
     """(integrator name, its arguments over [a, b], the position of S in them)."""
     if method == "rk4":
         return "rk4", (a, b, h, x, S, dt_out, T, X, R, rec, wkk, ev, qstat, nadal, stop, last), 4
     if method == "dopri5":
         return "dopri5", (a, b, h, 0.05, rtol, atol, x, S, dt_out, T, X, R, rec, rec2, wkk, ev,
                           qstat, nadal, stop, last, max_steps), 7
+    if method == "imex":
+        return "imex", (a, b, h, h_max, rtol, atol, ftol, x, S, dt_out, T, X, R, rec, rec2, wkk,
+                        J, Wm, piv, ev, qstat, nadal, stop, last, max_steps, jac_every, cnt), 8
     return "ros2", (a, b, h, 0.05, rtol, atol, x, S, dt_out, T, X, R, rec, rec2, wkk, J, Wm, piv,
                     ev, qstat, nadal, stop, last, max_steps, jac_every), 7
 
 
 def simulate(model, speed=30.0, t_end=5.0, initial=None, track=None, dt=None, method="auto",
-             rtol=1e-6, atol=None, dt_out=None, stop_on_event=False, progress=False,
-             max_steps=10_000_000, jac_every=10, warm_start=True, unowned=True):
+             rtol=None, atol=None, dt_out=None, stop_on_event=False, progress=False,
+             max_steps=10_000_000, jac_every=10, warm_start=True, unowned=True, dt_max=None,
+             contact_tol=None):
     """Run ``model`` at ``speed`` [m/s] (a number, a (start, end) ramp over the run, or rows
     (t, v)) for t_end [s] on ``track`` (default tangent, no irregularity) from ``initial``
     {state name: value} (SI; states as ``model.state_names``: y, yaw, vy, vyaw, ...).
@@ -220,7 +239,6 @@ def simulate(model, speed=30.0, t_end=5.0, initial=None, track=None, dt=None, me
     t_end = check_range("t_end", t_end, 1e-4, 1e5, "s")
     track = Track() if track is None else checks.track(track)
     x0 = initial_state(model, initial)
-    rtol = checks.rtol(rtol)
     max_steps, jac_every = checks.max_steps(max_steps), checks.jac_every(jac_every)
     stop_on_event, progress, warm_start, unowned = (
         checks.flag(k, v) for k, v in (("stop_on_event", stop_on_event), ("progress", progress),
@@ -232,22 +250,30 @@ def simulate(model, speed=30.0, t_end=5.0, initial=None, track=None, dt=None, me
                   table=None if pending is None else "placeholder")
     vt = S[4]
     method = choose_method(model, vt, method)
+    rtol = checks.rtol((IMEX_RTOL if method == "imex" else 1e-6) if rtol is None else rtol)
     if dt is None:
-        dt = min(RK4_DT, 2.0 / max(creep_rate(model, float(np.min(vt[1]))), 1e-9))
+        dt = IMEX_DT if method == "imex" else \
+            min(RK4_DT, 2.0 / max(creep_rate(model, float(np.min(vt[1]))), 1e-9))
     else:
         dt = check_range("dt", dt, 1e-6, 0.05, "s")
+    dt_max = IMEX_DT_MAX if dt_max is None else check_range("dt_max", dt_max, 1e-5, 0.1, "s")
+    ftol = IMEX_CONTACT_TOL if contact_tol is None else \
+        check_range("contact_tol", contact_tol, 1e-7, 0.5, "")
     dt_out = (dt if method == "rk4" else 1e-3) if dt_out is None else \
         check_range("dt_out", dt_out, 1e-6, 10.0, "s")
     x = np.concatenate([x0[:-1], [0.0]])
     nq = (n - 1) // 2
-    if atol is None:
+    if atol is None and method == "imex":
+        atol = np.concatenate([np.full(nq, IMEX_ATOL[0]), np.full(nq, IMEX_ATOL[1]),
+                               [IMEX_ATOL[2]]])
+    elif atol is None:
         atol = np.concatenate([np.full(nq, 1e-8), np.full(nq, 1e-6), [1e-3]])
     atol = checks.atol(atol, n)
     nw = S[3].shape[0]
     cap = int(t_end / dt_out) + 16
     T, X, R = np.zeros(cap), np.zeros((cap, n)), np.zeros((cap, nw, PER_WHEELSET))
     rec, rec2 = np.zeros((nw, PER_WHEELSET)), np.zeros((nw, PER_WHEELSET))
-    wkk = np.zeros((8, n))
+    wkk = np.zeros((10, n))
     ev = -np.ones(6)
     last = np.zeros((nw, 3))
     last[:, 2] = -1.0
@@ -255,6 +281,8 @@ def simulate(model, speed=30.0, t_end=5.0, initial=None, track=None, dt=None, me
     mu = float(max([w[W_MU] for w in model.assembly.wheelsets] + [0.0])) or 0.3
     nadal = nadal_limit(mu)
     J, Wm, piv = np.zeros((n, n)), np.zeros((n, n)), np.zeros(n, dtype=np.int64)
+    cnt = np.zeros(it.N_CNT)
+    extra = dict(h_max=dt_max, ftol=ftol, cnt=cnt)
     chunks = 1 if not progress else max(1, min(100, int(t_end / max(dt, 1e-3) / 50)))
     edges = np.linspace(0.0, t_end, chunks + 1)
     if method == "rk4":         # chunk edges on the step grid
@@ -267,7 +295,8 @@ def simulate(model, speed=30.0, t_end=5.0, initial=None, track=None, dt=None, me
 
     # compile (or load from the cache) before the clock starts: a zero-length run on copies
     first = _chunk_args(method, 0.0, 0.0, dt, rtol, atol, x, S, dt_out, T, X, R, rec, rec2, wkk, J,
-                        Wm, piv, ev, qstat, nadal, stop_on_event, last, max_steps, jac_every)
+                        Wm, piv, ev, qstat, nadal, stop_on_event, last, max_steps, jac_every,
+                        dt_max, ftol, np.zeros(it.N_CNT))
     compile_s = firstrun.prepare(run, *first, what=f"the {method} integrator with "
                                  f"{model.contact_names()} contact",
                                  small=(id(T), id(X), id(R)),
@@ -281,7 +310,7 @@ def simulate(model, speed=30.0, t_end=5.0, initial=None, track=None, dt=None, me
                    bar_format="{l_bar}{bar}| {n:.2f}/{total:.2f} s [{elapsed}<{remaining}]")
     t0 = time.perf_counter()
     nrec = 0
-    acc = rej = njac = 0
+    acc = rej = njac = solves = 0
     outcome = it.ST_DONE
     h = dt
     for c in range(chunks):
@@ -291,11 +320,15 @@ def simulate(model, speed=30.0, t_end=5.0, initial=None, track=None, dt=None, me
         sl = slice(nrec, None)
         got = run(*_chunk_args(method, a, b, h, rtol, atol, x, S, dt_out, T[sl], X[sl], R[sl],
                                rec, rec2, wkk, J, Wm, piv, ev, qstat, nadal, stop_on_event, last,
-                               max_steps, jac_every))
+                               max_steps, jac_every, **extra))
         k, outcome = got[0], got[1]
-        if method != "rk4":
+        if method == "rk4":
+            solves += 4 * int(math.ceil((b - a) / h - 1e-9)) + 1
+        elif method != "imex":
             acc += got[2]
             rej += got[3]
+            solves += 1 + 6 * (got[2] + got[3]) if method == "dopri5" else \
+                1 + 2 * got[2] + got[3] + n * got[4]
         if method == "ros2":
             njac += got[4]
         # a chunk's last record is the next chunk's first: keep one
@@ -318,6 +351,7 @@ def simulate(model, speed=30.0, t_end=5.0, initial=None, track=None, dt=None, me
                          f"damping is about {creep_rate(model, float(np.min(vt[1]))):.0f} 1/s, "
                          f"dt = {dt:g} s; use method='ros2' or 'auto', or a smaller dt)")
     if outcome == it.ST_STEP:
+        print("DEBUG cnt", cnt)
         raise WrdynError(f"the {method} integrator could not continue at t = {T[max(nrec - 1, 0)]:.4g} s "
                          f"(step size underflow or max_steps {max_steps}); try method='ros2' or a "
                          f"smaller dt")
@@ -325,9 +359,16 @@ def simulate(model, speed=30.0, t_end=5.0, initial=None, track=None, dt=None, me
              for v in ev[1::2]]
     events = {key: (None if ev[2 * k] < 0 else (float(ev[2 * k]), names[k]))
               for k, key in enumerate(("wheel_lift", "flange_climb", "derailment"))}
+    if method == "imex":
+        acc, rej, njac = int(cnt[it.C_ACC]), int(cnt[it.C_REJ]), int(cnt[it.C_JACS])
+        solves = int(cnt[it.C_SOLVES])
     steps = int(round(t_end / dt)) if method == "rk4" else acc
+    span = T[nrec - 1] - T[0] if nrec > 1 else float("nan")
     info = dict(method=method, dt=dt if method == "rk4" else None, steps=steps, rejected=rej,
-                jacobians=njac, wall_time=wall, compile_s=compile_s, realtime_factor=(T[nrec - 1] - T[0]) / wall
+                jacobians=njac, contact_solves=solves,
+                solves_per_wheel_s=float(solves / span) if span > 0 else float("nan"),
+                contact_models=int(cnt[it.C_MODELS]) if method == "imex" else None,
+                model_rejections=int(cnt[it.C_LINREJ]) if method == "imex" else None, wall_time=wall, compile_s=compile_s, realtime_factor=(T[nrec - 1] - T[0]) / wall
                 if nrec > 1 and wall > 0 else float("nan"), nadal_limit=nadal,
                 stopped_on_event=outcome == it.ST_EVENT, buffer_full=outcome == it.ST_FULL)
     return Result(model, T[:nrec].copy(), X[:nrec].copy(), R[:nrec].copy(), events, info)

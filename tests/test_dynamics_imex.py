@@ -1,0 +1,57 @@
+"""The imex integrator (one contact solve per step, the creep forces implicit): Wickens'
+linear wheelset at steps of 5 ms (decay and growth against the eigenvalue, Klingel's
+wavelength at 5 m/s, where explicit RK4 at that step diverges), the S1002/UIC60 wheelset with
+Hertz + FASTSIM against RK4 at 0.5 ms, and its counters. Short runs: the matrix of models and
+vehicles is benchmarks/bench_imex.py."""
+import numpy as np
+import pytest
+from scipy.optimize import brentq
+
+import wrdyn
+from wrdyn import WrdynError
+from wrdyn import dynamics as dyn
+
+M, I, F11, F22, B, R0, LAM, KY, KYAW = 1250.0, 700.0, 10e6, 10e6, 0.75, 0.45, 0.2, 1e6, 5e6
+GEO = dyn.LinearGeometry(conicity=LAM, nominal_radius=R0, half_contact_distance=B)
+CREEP = dyn.LinearCreep(f11=F11, f22=F22)
+H = 5e-3          # s: every step of the linear checks (rtol loose: the step is dt_max)
+FIXED = dict(method="imex", dt=H, dt_max=H, rtol=0.5)
+
+
+def textbook(V):
+    """Wickens' equations as a state matrix, independently of wrdyn (as test_dynamics)."""
+    A = np.zeros((4, 4))
+    A[0, 2] = A[1, 3] = 1.0
+    A[2] = [-KY / M, 2 * F22 / M, -2 * F22 / (M * V), 0.0]
+    A[3] = [-2 * F11 * B * LAM / (R0 * I), -KYAW / I, 0.0, -2 * F11 * B * B / (I * V)]
+    return A
+
+
+@pytest.mark.parametrize("factor", [0.95, 1.05])
+def test_decay_and_growth_at_5_ms_steps_match_the_eigenvalue(factor):
+    lin = dyn.WheelsetModel(mass=M, yaw_inertia=I, ky=KY, kyaw=KYAW, geometry=GEO, contact=CREEP)
+    vc = brentq(lambda v: np.max(np.linalg.eigvals(textbook(v)).real), 30.0, 150.0)
+    V = factor * vc
+    sigma = np.max(np.linalg.eigvals(textbook(V)).real)
+    r = dyn.simulate(lin, speed=V, t_end=4.0, initial={"y": 1e-3}, dt_out=1e-3, **FIXED)
+    assert r.info["steps"] == pytest.approx(4.0 / H, abs=2)       # 5 ms steps throughout
+    y, t = r["y"], r.t
+    # peaks by parabolic interpolation of the 1 ms records (the records are the step starts:
+    # 5 ms apart)
+    peaks = [i for i in range(1, len(y) - 1) if y[i] > y[i - 1] and y[i] >= y[i + 1] and t[i] > 1.0]
+    rate = np.polyfit(t[peaks], np.log(y[peaks]), 1)[0]
+    assert np.sign(rate) == np.sign(sigma)
+    assert rate == pytest.approx(sigma, rel=0.02)
+
+
+def test_klingel_wavelength_at_5_ms_steps_where_rk4_diverges():
+    free = dyn.WheelsetModel(mass=M, yaw_inertia=I, ky=0.0, kyaw=0.0, geometry=GEO, contact=CREEP)
+    r = dyn.simulate(free, speed=5.0, t_end=10.0, initial={"y": 1e-3}, **FIXED)
+    assert r.info["steps"] == pytest.approx(10.0 / H, abs=2)
+    y, t = r["y"], r.t
+    up = [t[i] - y[i] * (t[i + 1] - t[i]) / (y[i + 1] - y[i]) for i in range(len(y) - 1)
+          if y[i] < 0 <= y[i + 1]]
+    wavelength = np.mean(np.diff(up)) * 5.0
+    assert wavelength == pytest.approx(2 * np.pi * np.sqrt(B * R0 / LAM), rel=0.005)
+    with pytest.raises(WrdynError, match="diverged"):
+        dyn.simulate(free, speed=5.0, t_end=0.5, initial={"y": 1e-3}, method="rk4", dt=H)
