@@ -377,7 +377,6 @@ N_CNT = 10
 #: contact model (a new point, flange contact)
 JUMP = 1e-3
 H_JUMP = 1e-3    # s, the longest step accepted across a change of the contact
-DEBUG = False
 JUMP_RATIO = 20.0  # a model error this many times the smooth prediction is a jump
 H_FLOOR = 1e-6   # s, the shortest step: accepted on a fresh model whatever its error
 
@@ -691,8 +690,6 @@ def imex(t0, t_end, h0, h_max, rtol, atol, ftol, x, S, dt_out, T, X, R, rec, rec
             accept = err <= 1.0 and (lin <= 1.0 or (jump and h <= H_JUMP)
                                      or (fresh and h <= H_FLOOR))
             worst = max(err, lin)
-            if DEBUG:
-                print(t, h, err, lin, change, jump, accept, fresh)
             if accept:
                 if lin <= 1.0:
                     _secant(S)
@@ -718,7 +715,6 @@ def imex(t0, t_end, h0, h_max, rtol, atol, ftol, x, S, dt_out, T, X, R, rec, rec
                     jumps = 0
                     cnt[C_SOLVES] += local_model(t, x, S, ft, rec2)
                     cnt[C_MODELS] += 1
-                    cnt[C_SINCE] = jac_every
                     fresh = True
                 h *= min(3.0, max(0.2, 0.8 * max(err, min(lin, 1.0)) ** -RW_EXP)) \
                     if worst > 0.0 else 3.0
@@ -735,12 +731,6 @@ def imex(t0, t_end, h0, h_max, rtol, atol, ftol, x, S, dt_out, T, X, R, rec, rec
                     cnt[C_SOLVES] += local_model(t, x, S, ft, rec2)
                     cnt[C_MODELS] += 1
                     fresh = True
-                    mode[0] = LM_LINEAR
-                    jacobian(t, x, S, f0, J, xt, ft, rec2)
-                    mode[0] = LM_SOLVE
-                    cnt[C_STAGES] += n
-                    cnt[C_JACS] += 1
-                    cnt[C_SINCE] = 0
             if h < 1e-12 or cnt[C_ACC] + cnt[C_REJ] >= max_steps:
                 return nrec, ST_STEP
     return nrec, ST_DONE

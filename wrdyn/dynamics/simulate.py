@@ -351,7 +351,6 @@ def simulate(model, speed=30.0, t_end=5.0, initial=None, track=None, dt=None, me
                          f"damping is about {creep_rate(model, float(np.min(vt[1]))):.0f} 1/s, "
                          f"dt = {dt:g} s; use method='ros2' or 'auto', or a smaller dt)")
     if outcome == it.ST_STEP:
-        print("DEBUG cnt", cnt)
         raise WrdynError(f"the {method} integrator could not continue at t = {T[max(nrec - 1, 0)]:.4g} s "
                          f"(step size underflow or max_steps {max_steps}); try method='ros2' or a "
                          f"smaller dt")
