@@ -11,7 +11,7 @@ the reference, RK4 at 0.5 ms with every stage solved (same model and geometry ta
 largest lateral and yaw difference over the largest lateral and yaw displacement, and the
 largest Y/Q against the reference's (the worst wheel's maxima, relative to the largest).
 
-Run: python benchmarks/bench_imex.py [--models hertz-fastsim,kp,exact,auto] [--cases wheelset,bogie,vehicle]
+Run: python benchmarks/bench_imex.py [--models hertz-fastsim,kp,exact,auto] [--cases wheelset,bogie,vehicle] [--ramp]
 """
 import argparse
 import os
@@ -83,6 +83,9 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--models", default="hertz-fastsim,kp,exact,auto")
     ap.add_argument("--cases", default="wheelset,bogie,vehicle")
+    ap.add_argument("--ramp", action="store_true",
+                    help="also the Manchester bogie's nonlinear critical speed by the speed ramp "
+                         "(110 -> 20 m/s over 20 s, Hertz + FASTSIM), RK4 against imex")
     a = ap.parse_args()
     print(f"reference workload (20 numpy 200x200 products): {reference_workload() * 1e3:.1f} ms")
     print(f"{'case':9s} {'model':14s} {'method':6s} {'sim s':>6s} {'wall s':>8s} {'RTF':>8s} "
@@ -101,6 +104,17 @@ def main():
                       f"{r.info['solves_per_wheel_s']:9.0f} {r.info['steps']:6d} "
                       f"{r.info['rejected']:5d} {deviation(r, ref, cy):7.2%} "
                       f"{deviation(r, ref, cyaw):8.2%} {yq_deviation(r, ref):8.2%}", flush=True)
+    if a.ramp:
+        m = dyn.preset("manchester-bogie", contact="hertz-fastsim")
+        out = {}
+        for method in ("rk4", "imex"):
+            t0 = time.perf_counter()
+            b = dyn.bifurcation(m, v_start=110.0, v_end=20.0, duration=20.0, y0=5e-3,
+                                method=method)
+            out[method] = b["critical_speed"]
+            print(f"bogie ramp critical speed, {method}: {b['critical_speed']:.2f} m/s "
+                  f"({time.perf_counter() - t0:.1f} s wall)", flush=True)
+        print(f"imex / rk4 = {out['imex'] / out['rk4']:.4f}")
 
 
 if __name__ == "__main__":

@@ -55,3 +55,54 @@ def test_klingel_wavelength_at_5_ms_steps_where_rk4_diverges():
     assert wavelength == pytest.approx(2 * np.pi * np.sqrt(B * R0 / LAM), rel=0.005)
     with pytest.raises(WrdynError, match="diverged"):
         dyn.simulate(free, speed=5.0, t_end=0.5, initial={"y": 1e-3}, method="rk4", dt=H)
+
+
+def deviation(a, b, name):
+    t = np.linspace(0.0, min(a.t[-1], b.t[-1]), 2001)
+    ya, yb = np.interp(t, a.t, a[name]), np.interp(t, b.t, b[name])
+    return float(np.max(np.abs(ya - yb)) / np.max(np.abs(yb)))
+
+
+def test_hertz_fastsim_wheelset_against_rk4_at_half_a_millisecond(uic_wheelset):
+    """The S1002/UIC60 wheelset (geometry table, Hertz + FASTSIM) on ERRI-low track at 30 m/s
+    from a 2 mm offset, 0.5 s: within 1 % of the largest lateral and yaw displacement of RK4 at
+    0.5 ms with every stage solved (measured 0.28 % and 0.87 %), with at most a third of RK4
+    default's contact solves (measured 676 per wheel per second against 2994); the counters
+    add up. A local model that is wrong (tried: its derivatives zeroed) keeps the accuracy by
+    rejecting steps and fails the cost bound."""
+    m = dyn.WheelsetModel(wheelset=uic_wheelset, mass=M, yaw_inertia=I, ky=KY, kyaw=5e6,
+                          axle_load=160e3, contact="hertz-fastsim", mu=0.3, fastsim_cells=20)
+    irr = dyn.Irregularity.generate("erri-low", length=120.0, seed=1)
+    kw = dict(speed=30.0, t_end=0.5, track=dyn.Track(irregularity=irr), initial={"y": 2e-3})
+    ref = dyn.simulate(m, method="rk4", dt=5e-4, **kw)
+    rk4 = dyn.simulate(m, method="rk4", **kw)
+    r = dyn.simulate(m, method="imex", **kw)
+    assert deviation(r, ref, "y") <= 0.01
+    assert deviation(r, ref, "yaw") <= 0.01
+    info = r.info
+    assert info["solves_per_wheel_s"] <= rk4.info["solves_per_wheel_s"] / 3
+    assert info["contact_solves"] == pytest.approx(info["solves_per_wheel_s"] * 0.5, rel=1e-9)
+    # a solve per attempted step, the first one, and N_U - 2 per model refresh (no free axle,
+    # no gauge irregularity, the speed's column by secants)
+    from wrdyn.dynamics.equations import N_U
+    assert info["contact_solves"] == 1 + info["steps"] + info["rejected"] - \
+        _short_steps(info) + (N_U - 3) * info["contact_models"]
+    assert rk4.info["contact_solves"] == pytest.approx(4 * rk4.info["steps"] + 1, abs=4)
+
+
+def _short_steps(info):
+    """Attempted steps that did not solve (their stage error was too large)."""
+    return info["stage_rejections"]
+
+
+def test_simulate_command_with_imex_writes_the_counters(tmp_path):
+    import json
+    from wrdyn.cli import main
+    out = tmp_path / "run"
+    assert main(["simulate", "--preset", "wheelset", "--wheel", "S1002", "--rail", "UIC60",
+                 "--radius", "0.46", "--contact", "hertz-fastsim", "--method", "imex",
+                 "--time", "0.2", "--irregularity", "erri-low", "--out", str(out)]) == 0
+    info = json.loads((out / "summary.json").read_text())["info"]
+    assert info["method"] == "imex"
+    assert 0 < info["solves_per_wheel_s"] < 2000
+    assert info["contact_models"] >= 1 and info["steps"] > 0

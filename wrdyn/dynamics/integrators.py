@@ -371,8 +371,9 @@ RW_EXP = 0.25            # the embedded solution's order + 1 = 4
 
 
 # imex: counters and state kept in cnt[N_CNT] across calls (a run in chunks keeps its model)
-(C_ACC, C_REJ, C_SOLVES, C_MODELS, C_JACS, C_LINREJ, C_STAGES, C_H, C_READY, C_SINCE) = range(10)
-N_CNT = 10
+(C_ACC, C_REJ, C_SOLVES, C_MODELS, C_JACS, C_LINREJ, C_STAGES, C_H, C_READY, C_SINCE,
+ C_ERRREJ) = range(11)
+N_CNT = 11
 #: a contact-point jump [m] on a wheel's profile between two steps that refreshes the local
 #: contact model (a new point, flange contact)
 JUMP = 1e-3
@@ -720,6 +721,8 @@ def imex(t0, t_end, h0, h_max, rtol, atol, ftol, x, S, dt_out, T, X, R, rec, rec
                     if worst > 0.0 else 3.0
                 break
             cnt[C_REJ] += 1
+            if err > 1.0:
+                cnt[C_ERRREJ] += 1
             if jump:
                 h = min(0.5 * h, H_JUMP)
             else:

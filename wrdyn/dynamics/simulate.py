@@ -222,7 +222,11 @@ def simulate(model, speed=30.0, t_end=5.0, initial=None, track=None, dt=None, me
     {state name: value} (SI; states as ``model.state_names``: y, yaw, vy, vyaw, ...).
 
     method: "rk4" (fixed dt, default RK4_DT = 2 ms or 2 / creep_rate if smaller), "dopri5"
-    (adaptive, rtol, atol), "ros2" (stiff, adaptive) or "auto": ros2 with elastic contact or
+    (adaptive, rtol, atol), "ros2" (stiff, adaptive), "imex" (adaptive, one contact solve per
+    step: each wheelset's contact as a local linear model in the stages of an L-stable
+    order-4 Rosenbrock method, docs/dynamics.md; dt its first step, dt_max [s] its largest
+    (IMEX_DT_MAX), rtol default IMEX_RTOL, contact_tol the local model's error allowed at a
+    step's end as a fraction of mu Q, default IMEX_CONTACT_TOL) or "auto": ros2 with elastic contact or
     when the creep damping is stiff (:func:`creep_rate` above STIFF_RATE: low speed), else
     dopri5 for the linear model and rk4 for the contact models on profiles (their forces are
     only piecewise smooth -- FASTSIM's stick/slip cells, the solvers' tolerances, the
@@ -367,7 +371,8 @@ def simulate(model, speed=30.0, t_end=5.0, initial=None, track=None, dt=None, me
                 jacobians=njac, contact_solves=solves,
                 solves_per_wheel_s=float(solves / span) if span > 0 else float("nan"),
                 contact_models=int(cnt[it.C_MODELS]) if method == "imex" else None,
-                model_rejections=int(cnt[it.C_LINREJ]) if method == "imex" else None, wall_time=wall, compile_s=compile_s, realtime_factor=(T[nrec - 1] - T[0]) / wall
+                model_rejections=int(cnt[it.C_LINREJ]) if method == "imex" else None,
+                stage_rejections=int(cnt[it.C_ERRREJ]) if method == "imex" else None, wall_time=wall, compile_s=compile_s, realtime_factor=(T[nrec - 1] - T[0]) / wall
                 if nrec > 1 and wall > 0 else float("nan"), nadal_limit=nadal,
                 stopped_on_event=outcome == it.ST_EVENT, buffer_full=outcome == it.ST_FULL)
     return Result(model, T[:nrec].copy(), X[:nrec].copy(), R[:nrec].copy(), events, info)
