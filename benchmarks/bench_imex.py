@@ -3,9 +3,9 @@ contact model and vehicle, in one process (issue 22's matrix).
 
 Scenarios: the S1002/UIC60 wheelset (bench_dynamics' wheelset) on tangent track with ERRI-low
 irregularities (seed 1) at 30 m/s from a 2 mm offset; the Manchester bogie entering a 600 m
-curve with 100 mm cant at 120 km/h (60 m of tangent, 40 m transition: flange contact); the
+curve with 100 mm cant at 120 km/h (20 m of tangent, 40 m transition: flange contact); the
 Manchester vehicle on tangent ERRI-low track at 55 m/s. Hertz + FASTSIM runs 2 s (vehicle 1 s),
-KP, exact and auto 0.2 s. Each row: wall time and real-time factor (median of 3 for Hertz +
+KP, exact and auto 0.2 s (the bogie 0.3 s on a curve whose 5 m transition starts at once). Each row: wall time and real-time factor (median of 3 for Hertz +
 FASTSIM, else 1 run), contact solves per wheel per simulated second, and the deviation against
 the reference, RK4 at 0.5 ms with every stage solved (same model and geometry table): the
 largest lateral and yaw difference over the largest lateral and yaw displacement, and the
@@ -44,10 +44,10 @@ def case(name, contact):
         return m, 30.0, dyn.Track(irregularity=irr), t_end, {"y": 2e-3}, "y", "yaw"
     if name == "bogie":
         m = dyn.preset("manchester-bogie", contact=contact)
-        t_end = 0.2 if short else 2.0
-        # the short runs start at the transition's end (the flange contact)
-        tr = dyn.Track(radius=600.0, cant=0.1, lead=2.0 if short else 20.0,
-                       transition=0.0 if short else 40.0)
+        t_end = 0.3 if short else 2.0
+        # the short runs: a 5 m transition from the start (the curve reached in 0.15 s)
+        tr = dyn.Track(radius=600.0, cant=0.1, lead=0.0 if short else 20.0,
+                       transition=5.0 if short else 40.0)
         return m, 120 / 3.6, tr, t_end, {}, "ws1.y", "ws1.yaw"
     m = dyn.preset("manchester-vehicle", contact=contact)
     t_end = 0.2 if short else 1.0

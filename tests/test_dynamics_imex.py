@@ -106,3 +106,25 @@ def test_simulate_command_with_imex_writes_the_counters(tmp_path):
     assert info["method"] == "imex"
     assert 0 < info["solves_per_wheel_s"] < 2000
     assert info["contact_models"] >= 1 and info["steps"] > 0
+
+
+def test_bogie_entering_a_curve_against_rk4_at_half_a_millisecond():
+    """The Manchester bogie (Hertz + FASTSIM) entering a 600 m curve with 100 mm cant at
+    120 km/h (20 m tangent, 40 m transition, 2 s: flange contact on the leading wheelset's
+    outer wheel): lateral and yaw within 1 % of RK4 at 0.5 ms, the largest Y/Q within 2 %
+    (measured 0.19 %, 0.16 %, 0.14 %), at most 250 contact solves per wheel per second
+    (measured 191; RK4 default: 2000)."""
+    m = dyn.preset("manchester-bogie", contact="hertz-fastsim")
+    kw = dict(speed=120 / 3.6, t_end=2.0,
+              track=dyn.Track(radius=600.0, cant=0.1, lead=20.0, transition=40.0))
+    ref = dyn.simulate(m, method="rk4", dt=5e-4, **kw)
+    r = dyn.simulate(m, method="imex", **kw)
+    for w in ("ws1.", "ws2."):
+        assert deviation(r, ref, w + "y") <= 0.01
+        assert deviation(r, ref, w + "yaw") <= 0.01
+    yq = [k for k in ref.names if k.endswith(".YQ")]
+    big = max(ref[k].max() for k in yq)
+    assert big > 0.2                                     # flange contact
+    for k in yq:
+        assert abs(r[k].max() - ref[k].max()) <= 0.02 * big, k
+    assert r.info["solves_per_wheel_s"] <= 250
