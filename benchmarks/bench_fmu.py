@@ -75,12 +75,14 @@ def main():
             s.exitInitializationMode()
             outs = [vr[name] for name, *_ in V.OUTPUTS]
             tf = []
+            t_comm = 0      # communication points run on across the repetitions
             for _ in range(3):
                 t0 = time.perf_counter()
                 for k in range(nn):
                     y = -4e-3 + 8e-5 * (k % 101)
                     s.setReal([vr["ws.y"], vr["ws.yaw"]], [y, 0.5 * y])
-                    s.doStep(k * 1e-3, 1e-3)
+                    s.doStep(t_comm * 1e-3, 1e-3)
+                    t_comm += 1
                     s.getReal(outs)
                 tf.append((time.perf_counter() - t0) / nn)
             s.terminate()
