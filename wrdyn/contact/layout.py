@@ -19,7 +19,9 @@ FMU_GRID_MAX = 64        # cells per side of the KP / exact grids inside the FMU
 def rolling_radius(wheelset):
     """The centred wheelset's contact rolling radius [m], the mean of its two wheels' main
     points (a driven axle spinning at V / this rolls the centred wheelset without
-    longitudinal creepage; the tape-circle radius differs by the profile's height there)."""
+    longitudinal creepage at the main points; a wheel's other contact points, e.g. the
+    second point of S1002/UIC60 centred, creep; the tape-circle radius differs by the
+    profile's height there)."""
     cg = wheelset.contact_geometry(0.0, 0.0)
     if cg.status != 0:
         raise RuntimeError("the centred wheelset has no contact")

@@ -30,7 +30,10 @@ REAL_PARAMETERS = [
                             "ws.vx / rolling_radius (0: the nominal tape-circle radius, as "
                             "wrdyn.solve_contacts; the centred wheelset's contact rolling radius, "
                             "the build's facts' rolling_radius_centred, rolls it without "
-                            "longitudinal creepage); else within [0.05, 5] m", 0.0),
+                            "longitudinal creepage at each wheel's main contact point only: a "
+                            "wheel with a second point, as S1002/UIC60 centred at r 0.459907 m "
+                            "and 0.460345 m, has the other point creep longitudinally); else "
+                            "within [0.05, 5] m", 0.0),
 ]
 # Integer parameters, stored after the Real ones in the same parameter array
 INTEGER_PARAMETERS = [
