@@ -50,6 +50,8 @@ typedef struct {
     Data v;               /* the current values; v.fmi_state unused (h.fmi_state holds it) */
     double *mem;
     State *states;        /* every state from fmi2GetFMUstate / fmi2DeSerializeFMUstate */
+    double rec[N_IN + N_PAR];   /* the inputs and parameters of the block's freeze records: */
+    int has_rec;                /* the last kernel call in record mode (not a state's part) */
 } Instance;
 
 /* the serialized state: "WRDYNSTA" | uint32 version | uint32 bytes of Data | uint64 GUID hash
@@ -67,6 +69,14 @@ static Instance *enter(fmi2Component c, int allowed, int kind, const char *fn) {
 }
 #define FAIL(s, ...) wrdyn_fail(&(s)->h, __VA_ARGS__)
 
+/* the block's freeze records (wrdyn.contact.point_kernels, "Frozen grids") now belong to
+   the current inputs and parameters */
+static void note_record(Instance *c) {
+    memcpy(c->rec, c->v.inp, sizeof c->v.inp);
+    memcpy(c->rec + N_IN, c->v.par, sizeof c->v.par);
+    c->has_rec = 1;
+}
+
 static fmi2Status compute(Instance *c) {
     long long st;
     int k;
@@ -74,6 +84,7 @@ static fmi2Status compute(Instance *c) {
         return c->v.status == ST_BAD_INPUT ? FAIL(c, "bad input (see above)")
              : c->v.status == ST_GRID_TOO_LARGE ? FAIL(c, "grid too large (see above)") : fmi2OK;
     st = wrdyn_step(c->v.inp, c->v.par, c->v.out, c->mem);
+    note_record(c);
     c->v.dirty = 0;
     c->v.status = st >= 0 && st <= 6 ? (int)st : ST_BAD_INPUT;
     if (c->v.status == ST_GRID_TOO_LARGE)
@@ -453,7 +464,12 @@ fmi2Status fmi2DeSerializeFMUstate(fmi2Component c, const fmi2Byte buf[], size_t
    where w = dv / |dv| (|dv| the largest seed: no overflow for seeds up to DBL_MAX) summed
    per input (a reference listed twice counts twice), and eps = 1 / max_k(|w_k| / FD_STEP_k)
    (wrdyn.fmu.variables.FD_STEP), on the instance's own memory block; its inputs and outputs
-   are left as they were. */
+   are left as they were. The two perturbed evaluations run frozen (the block's freeze mode
+   at MEM_FREEZE set to FZ_FROZEN): on the KP / exact grids, switch choices and load paths
+   the base evaluation recorded, so the difference is that of one smooth function and not
+   of grids resized between the two (wrdyn.contact.point_kernels, "Frozen grids"); when the
+   records are not the current values' (an FMU state was restored), the base evaluation
+   runs again first to record them. */
 fmi2Status fmi2GetDirectionalDerivative(fmi2Component c, const fmi2ValueReference vUnknown[],
                                         size_t nUnknown, const fmi2ValueReference vKnown[],
                                         size_t nKnown, const fmi2Real dvKnown[],
@@ -486,11 +502,18 @@ fmi2Status fmi2GetDirectionalDerivative(fmi2Component c, const fmi2ValueReferenc
         return fmi2OK;
     }
     eps = 1.0 / scale;                    /* >= min FD_STEP / nKnown: never 0 */
+    if (!s->has_rec || memcmp(s->rec, s->v.inp, sizeof s->v.inp) != 0
+            || memcmp(s->rec + N_IN, s->v.par, sizeof s->v.par) != 0) {
+        wrdyn_step(s->v.inp, s->v.par, xp, s->mem);       /* records; outputs unchanged */
+        note_record(s);
+    }
     memcpy(base, s->v.inp, sizeof base);
+    s->mem[MEM_FREEZE] = FZ_FROZEN;
     for (k = 0; k < N_IN; k++) s->v.inp[k] = base[k] + eps * dir[k];
     s1 = wrdyn_step(s->v.inp, s->v.par, xp, s->mem);
     for (k = 0; k < N_IN; k++) s->v.inp[k] = base[k] - eps * dir[k];
     s2 = wrdyn_step(s->v.inp, s->v.par, xm, s->mem);
+    s->mem[MEM_FREEZE] = FZ_RECORD;
     memcpy(s->v.inp, base, sizeof base);
     if (s1 == 3 || s2 == 3)
         return FAIL(s, "directional derivative: the perturbed inputs (eps = %g) leave the "

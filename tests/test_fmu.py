@@ -460,6 +460,68 @@ def test_directional_derivatives(seed_fmu):
     s.freeInstance()
 
 
+#: the grid models' ws.y column against the frozen 4x-step reference (measured at X0_GRID:
+#: KP 2.8 %, exact 9.3 %; every other column within 0.5 %)
+WS_Y_TOL = {2: 0.05, 3: 0.12}
+X0_GRID = {"ws.y": 0.003, "ws.yaw": 0.002, "ws.vx": 30.0, "ws.vy": 0.01}
+
+
+@pytest.mark.parametrize("model", [2, 3])
+def test_directional_derivatives_freeze_the_grid_models(seed_fmu, model):
+    """KP (2) and the exact solver (3): fmi2GetDirectionalDerivative's perturbed evaluations
+    reuse the base evaluation's grids, switch choice, KP eps, load path and (exact) solution
+    (wrdyn.contact.point_kernels, "Frozen grids"), on the seed pair's build at the point of
+    test_directional_derivatives. Checked against central differences at four times the step
+    on the same frozen grids (evaluate(fmu=..., jacobian_step=4)), within 2 % of each
+    column's largest entry, and equal to the twin's (rtol 1e-9).
+
+    Why that reference: the FMU's own outputs at 4x the step are not smooth, they are
+    evaluated on grids resized per position. Their differences at h and 4h disagree by
+    33 % (KP, ws.y) and 105 % (exact, load.left), so they cannot check a derivative. Before
+    the freeze, the FMU's derivative was off that reference by 32 % and 105 %, and by 92 %
+    to 105 % in the exact solver's load columns against the frozen one.
+
+    The ws.y column is checked within WS_Y_TOL. The frozen KP and exact forces are only
+    piecewise smooth in ws.y at the step's scale (1e-5 m): grid nodes enter KP's strips
+    with a square-root onset, exact elements enter the contact area and change between
+    stick and slip, and the contact point's curvatures change along the profiles. Measured:
+    2.8 % (KP) and 9.3 % (exact) here, and 1 % to 30 % over ws.y in +-4 mm. A restored
+    FMU state gets its own records: the base evaluation runs again before the perturbed
+    ones."""
+    s, vr = _slave(seed_fmu)
+    ins = list(V.JACOBIAN_INPUTS)
+    outs = [vr[n] for n in REAL_OUT]
+    s.setInteger([vr["model"]], [model])
+    s.setReal([vr[k] for k in X0_GRID], list(X0_GRID.values()))
+    s.doStep(0.0, 1e-3)
+    twin = evaluate(X0_GRID, {"model": model}, jacobian=True, fmu=seed_fmu[0])["jacobian"]
+    ref = evaluate(X0_GRID, {"model": model}, jacobian=True, jacobian_step=4.0,
+                   fmu=seed_fmu[0])["jacobian"]
+    own = s.getReal(outs)
+    cols = {}
+    for name in ins:
+        d = np.array(s.getDirectionalDerivative(outs, [vr[name]], [1.0]))
+        cols[name] = d
+        fd = np.array([ref[o][name] for o in REAL_OUT])
+        scale = np.max(np.abs(fd))
+        assert scale > 0, name
+        tol = WS_Y_TOL[model] if name == "ws.y" else 0.02
+        np.testing.assert_allclose(d, fd, rtol=0, atol=tol * scale, err_msg=name)
+        np.testing.assert_allclose(d, [twin[o][name] for o in REAL_OUT], rtol=1e-9,
+                                   atol=1e-9 * scale, err_msg=name)
+    assert s.getReal(outs) == own                       # the outputs are untouched
+    # a state restored after a step elsewhere: its records are made again (not x1's)
+    state = s.getFMUState()
+    s.setReal([vr["ws.y"], vr["load.left"]], [0.0015, 75e3])
+    s.doStep(1e-3, 1e-3)
+    s.setFMUState(state)
+    again = np.array(s.getDirectionalDerivative(outs, [vr["load.left"]], [1.0]))
+    np.testing.assert_allclose(again, cols["load.left"], rtol=1e-12,
+                               atol=1e-12 * np.max(np.abs(again)))
+    s.terminate()
+    s.freeInstance()
+
+
 def test_identical_inputs_cost_no_kernel_call(fmu, capfd):
     """Change detection: in a derailed position each kernel call logs its status 5; setting
     the same inputs again and stepping logs nothing new, a new value does."""

@@ -44,10 +44,11 @@ def data(wheelset):
             np.ascontiguousarray(w._rbp), np.ascontiguousarray(w._rc), g.copy(), v.copy(), cst)
 
 
-def workspace(grid_max=FMU_GRID_MAX, warm_slots=0):
+def workspace(grid_max=FMU_GRID_MAX, warm_slots=0, freeze_slots=0):
     """W: scratch arrays of one evaluation (thresholds and auto resolution included);
-    warm_slots: exact-solver warm-start stores (see :func:`wrdyn.contact.point.point_workspace`)."""
-    ws, _, _ = point_workspace(grid_max, grid_max, warm_slots)
+    warm_slots: exact-solver warm-start stores, freeze_slots: frozen-grid records (see
+    :func:`wrdyn.contact.point.point_workspace`)."""
+    ws, _, _ = point_workspace(grid_max, grid_max, warm_slots, freeze_slots)
     n = grid_max * grid_max
     return (np.zeros((9, 512)), np.zeros((wk.MAX_POINTS, gkern.PT_SIZE)),
             np.zeros((wk.MAX_POINTS, 3)), np.zeros(wk.MAX_POINTS),

@@ -87,21 +87,27 @@ def switch_settings(thresholds_, tangential, slope, model):
                            settings(tangential, slope, default_tangential(model))])
 
 
-def point_workspace(nx_max=GRID_MAX, ny_max=GRID_MAX, warm_slots=0):
+def point_workspace(nx_max=GRID_MAX, ny_max=GRID_MAX, warm_slots=0, freeze_slots=0):
     """Workspace tuple of :func:`point_kernels.solve_point` for grids up to nx_max x ny_max.
 
     warm_slots: stores for warm starts of the exact solver (one per contact point the caller
     follows through time, e.g. wheelsets x 2 sides x MAX_POINTS in the dynamics): ws[13] the
     last pressure and tractions, ws[14] their grid (nx, ny, dx, dy, valid), ws[15] = (first
     slot of the wheel being solved, slot of the point: set by the wheel kernels; -1 none;
-    a guess of the wheel's normal-load ratio Qn / Q for :func:`solve_side`, 0 none)."""
+    a guess of the wheel's normal-load ratio Qn / Q for :func:`solve_side`, 0 none; the
+    freeze mode, :data:`point_kernels.FZ_OFF` (0) unless the caller sets it).
+    freeze_slots: records of the frozen-grid mechanism, ws[16][slot, FZ_SIZE], one per
+    contact point as the warm-start slots count them (see :mod:`point_kernels`, "Frozen
+    grids": a caller differencing the contact records each point's grid, switch choice and
+    load path in one evaluation and reuses them in its perturbed ones)."""
     n = nx_max * ny_max
     g, v = table()
     return (np.zeros(1), np.zeros(n), np.zeros(16), np.zeros(nx_max),
             np.zeros(W_ROWS * ny_max), np.zeros(R_ROWS * ny_max), np.zeros(16), np.zeros(10),
             ek.workspace(nx_max, ny_max), np.zeros(ek.EX_SIZE), np.zeros((3, pk.NLINE)),
             np.zeros(64), np.zeros(32), np.zeros((warm_slots, 3, n if warm_slots else 1)),
-            np.zeros((warm_slots, 5)), np.array([-1.0, -1.0, 0.0])), g, v
+            np.zeros((warm_slots, 5)), np.array([-1.0, -1.0, 0.0, pk.FZ_OFF, pk.FZ_ALL]),
+            np.zeros((freeze_slots, pk.FZ_SIZE))), g, v
 
 
 @lru_cache(maxsize=2)

@@ -18,6 +18,26 @@ Outputs: grids of the dominant model in ``grids`` rows (X, Y, P, TX, TY, SX, SY,
 viewed as [nx, ny], nx, ny in out), and out[PO_SIZE] (see the PO_* names).
 Resolution: ``resn`` = (KP cells per side, exact cells per side) when dx = 0, and FASTSIM's
 elements per strip and strips (FASTSIM_N when resn has two entries).
+
+Frozen grids (for derivatives by differences): the grid models' grid (bounds, spacing, cell
+count) follows the patch estimate of each position, so two positions a tiny step apart can
+see grids a cell apart, and their difference quotient measures the jump, not the slope.
+The workspace's ws[15][3] is the freeze mode: FZ_OFF (0, the default) solves as above;
+FZ_RECORD (1) solves as above and keeps, per contact point (its slot ws[15][1], as the
+warm-start stores count points: set the wheel's first slot in ws[15][0]), a record
+ws[16][slot] of what the solve chose: the switch's models and weight, the measure, each grid
+model's grid (nx, ny, dx, dy, y offset) and KP's eps, and the wheel's load path (the number
+of solves of :func:`wrdyn.contact.wheel_kernels.solve_side` and whether it ended scaled);
+the exact solution goes to the point's warm-start store (when there is one) without being
+loaded. FZ_FROZEN (2) reuses the record of the same point: the same models and weight, the
+same grids (no growth), KP's eps, the same load path, and the exact solver starts from the
+recorded solution; a point without a valid record, or one that moved more than FZ_DRIFT
+along the wheel profile since (another point), is solved as under FZ_OFF. So the frozen
+evaluations near the recorded one are one smooth function of the inputs (the derivative
+of the FMU, :mod:`wrdyn.fmu`; the dynamics' creep Jacobians can use it too). ws[15][4]:
+the parts frozen, a sum of FZ_GRID_PART (models and grids), FZ_EPS_PART, FZ_WARM_PART,
+FZ_LOAD_PART (FZ_ALL: all). No allocation: the records live in the workspace
+(:func:`wrdyn.contact.point.point_workspace` ``freeze_slots``).
 """
 import math
 
@@ -27,7 +47,7 @@ from numba.extending import overload
 from ..kernels import OVERLOAD_OPTIONS, inline_kernel, kernel
 from ..kernels.status import BAD_INPUT, EDGE, GRID_TOO_LARGE, NO_CONTACT, NOT_CONVERGED, OK
 from ..geometry.gap_kernels import gap_grid, strip_gap
-from ..geometry.kernels import PT_A, PT_B, PT_GAP, PT_NZ
+from ..geometry.kernels import PT_A, PT_B, PT_GAP, PT_NZ, PT_S
 from .exact.kernel import (EX_AREA, EX_EDGE, EX_FN, EX_FX, EX_FY, EX_MZ, EX_PEN, EX_PMAX,
                            exact_solve)
 from .exact.steady_rolling import SPIN_SHIFT
@@ -47,6 +67,17 @@ FASTSIM_N = 20          # FASTSIM elements per strip and strips
 NGRID = 8               # grid rows: X, Y, P, TX, TY, SX, SY, STICK
 MAX_GROW = 3
 EXACT_TOL = (1e-9, 1e-6)
+# frozen grids (module doc): modes in ws[15][3], parts in ws[15][4], records ws[16][slot]
+FZ_OFF, FZ_RECORD, FZ_FROZEN = 0.0, 1.0, 2.0
+FZ_GRID_PART, FZ_EPS_PART, FZ_WARM_PART, FZ_LOAD_PART = 1, 2, 4, 8
+FZ_ALL = 15
+(FZ_VALID, FZ_M1, FZ_M2, FZ_W, FZ_S, FZ_NE) = range(6)      # FZ_NE..+3: measure and parts
+FZ_G1 = 9                   # m1's grid: nx, ny, dx, dy, y offset, KP's eps (FZ_GRID values)
+FZ_G2 = 15                  # m2's
+FZ_GRID = 6
+FZ_NSOLVE, FZ_SCALED = 21, 22       # the wheel's load path (in its first point's record)
+FZ_SIZE = 23
+FZ_DRIFT = 1e-3             # m along the wheel profile: farther, the record is another point's
 
 
 @kernel
@@ -199,8 +230,10 @@ def _warm_store(ws, nx, ny, dx, dy, P, PX, PY):
 
 @kernel
 def _run_grid(model, kind, pt, pose, prof, force_mode, load, xi, eta, phi, mu, e_star, G, nu,
-              tab_g, tab_v, tang, nx, ny, dx, dy, y_off, ws, grids, res):
-    """KP (model 2) or exact (model 3) on a gap grid of the given kind; res as _run_fastsim."""
+              tab_g, tab_v, tang, nx, ny, dx, dy, y_off, eps, ws, grids, res):
+    """KP (model 2; eps its patch parameter, <= 0 Hertz-consistent) or exact (model 3) on a
+    gap grid of the given kind; res as _run_fastsim. The exact solver's warm start: loaded
+    unless recording (module doc, "Frozen grids"), stored unless frozen."""
     dy_s, yaw_s, roll_s, zc = pose[0], pose[1], pose[2], pose[3]
     wbp, wc, rbp, rc, r0, eta0 = prof
     m = nx * ny
@@ -219,7 +252,7 @@ def _run_grid(model, kind, pt, pose, prof, force_mode, load, xi, eta, phi, mu, e
     xi = xi - phi * y_off
     if model == KP:
         o = ws[7]
-        st = kp(gap, dx, dy, e_star, G, nu, fn, pen, -1.0, mu, xi, eta, phi, tab_g, tab_v, tang,
+        st = kp(gap, dx, dy, e_star, G, nu, fn, pen, eps, mu, xi, eta, phi, tab_g, tab_v, tang,
                 P, PX, PY, SX, SY, ST, ws[3][:nx], ws[4][:W_ROWS * ny].reshape((W_ROWS, ny)),
                 ws[5][:R_ROWS * ny].reshape((R_ROWS, ny)), ws[6], o)
         for k in range(7):
@@ -229,12 +262,15 @@ def _run_grid(model, kind, pt, pose, prof, force_mode, load, xi, eta, phi, mu, e
             st = OK
     else:
         o = ws[9]
-        warm = _warm_load(ws, nx, ny, dx, dy, P, PX, PY)
+        fzm = ws[15][3]
+        warm = False
+        if fzm == FZ_OFF or (fzm == FZ_FROZEN and (int(ws[15][4]) & FZ_WARM_PART) != 0):
+            warm = _warm_load(ws, nx, ny, dx, dy, P, PX, PY)
         st = exact_solve(gap, dx, dy, G, nu, force_mode, fn if force_mode else pen, xi, eta,
                          phi, mu, EXACT_TOL[0], EXACT_TOL[1], 500, 500, warm, SPIN_SHIFT, ws[8], P,
                          PX, PY, SX,
                          SY, ST, o)
-        if st == OK:
+        if st == OK and fzm != FZ_FROZEN:
             _warm_store(ws, nx, ny, dx, dy, P, PX, PY)
         res[0] = o[EX_FN]
         res[1] = o[EX_FX]
@@ -267,17 +303,40 @@ def _run_hertz(pt, fn_est, force_mode, load, gap0, xi, eta, phi, mu, e_star, G, 
 
 @kernel
 def _run(model, kind, pt, pose, prof, fn_est, force_mode, load, gap0, xi, eta, phi, mu,
-         e_star, G, nu, tab_g, tab_v, tang, hz, box, dxy, resn, ws, grids, res):
+         e_star, G, nu, tab_g, tab_v, tang, hz, box, dxy, resn, ws, grids, res, fz_slot, fz_at):
     """One model; for the grid models the box (y_l, y_r, half-length) sets the grid, grown
-    while the patch touches its edge. res[10] = growth steps, res[11..13] = dx, dy, y_off."""
+    while the patch touches its edge. res[10] = growth steps, res[11..13] = dx, dy, y_off.
+    fz_slot >= 0: the point's freeze record ws[16][fz_slot] (module doc), its grid at
+    column fz_at: recorded (FZ_RECORD) or reused (FZ_FROZEN; no growth)."""
     if model == HERTZ_FASTSIM:
         return _run_hertz(pt, fn_est, force_mode, load, gap0, xi, eta, phi, mu, e_star, G, nu,
                           tab_g, tab_v, tang, hz, resn, ws, grids, res)
+    nmax_x = ws[3].shape[0]
+    nmax_y = ws[4].shape[0] // W_ROWS
+    fzm = ws[15][3]
+    parts = int(ws[15][4])
+    if fz_slot >= 0 and fzm == FZ_FROZEN and (parts & FZ_GRID_PART) != 0:
+        rec = ws[16][fz_slot]
+        nx = int(rec[fz_at])
+        ny = int(rec[fz_at + 1])
+        dx = rec[fz_at + 2]
+        dy = rec[fz_at + 3]
+        y_off = rec[fz_at + 4]
+        eps = rec[fz_at + 5] if (model == KP and (parts & FZ_EPS_PART) != 0) else -1.0
+        if nx < 2 or ny < 2 or nx > nmax_x or ny > nmax_y or nx * ny > ws[1].shape[0]:
+            return GRID_TOO_LARGE
+        st = _run_grid(model, kind, pt, pose, prof, force_mode, load, xi, eta, phi, mu, e_star,
+                       G, nu, tab_g, tab_v, tang, nx, ny, dx, dy, y_off, eps, ws, grids, res)
+        res[10] = 0
+        res[11] = dx
+        res[12] = dy
+        res[13] = y_off
+        if res[7] != 0.0 and st != NO_CONTACT:
+            return EDGE
+        return st
     yl, yr, hl = box[0], box[1], box[2]
     width = yr - yl
     y_off = 0.5 * (yl + yr)
-    nmax_x = ws[3].shape[0]
-    nmax_y = ws[4].shape[0] // W_ROWS
     if dxy[0] > 0.0:
         dx = dxy[0]
         dy = dxy[1]
@@ -292,7 +351,7 @@ def _run(model, kind, pt, pose, prof, fn_est, force_mode, load, gap0, xi, eta, p
         if nx > nmax_x or ny > nmax_y or nx * ny > ws[1].shape[0]:
             return GRID_TOO_LARGE
         st = _run_grid(model, kind, pt, pose, prof, force_mode, load, xi, eta, phi, mu, e_star,
-                       G, nu, tab_g, tab_v, tang, nx, ny, dx, dy, y_off, ws, grids, res)
+                       G, nu, tab_g, tab_v, tang, nx, ny, dx, dy, y_off, -1.0, ws, grids, res)
         res[10] = grow
         res[11] = dx
         res[12] = dy
@@ -300,9 +359,18 @@ def _run(model, kind, pt, pose, prof, fn_est, force_mode, load, gap0, xi, eta, p
         if res[7] == 0.0 or st == NO_CONTACT:
             break
         if grow == MAX_GROW:
-            return EDGE
+            st = EDGE
+            break
         nx = min(int(nx * 1.5) + 1, nmax_x)
         ny = min(int(ny * 1.5) + 1, nmax_y)
+    if fz_slot >= 0 and fzm == FZ_RECORD:
+        rec = ws[16][fz_slot]
+        rec[fz_at] = nx
+        rec[fz_at + 1] = ny
+        rec[fz_at + 2] = dx
+        rec[fz_at + 3] = dy
+        rec[fz_at + 4] = y_off
+        rec[fz_at + 5] = ws[7][7] if model == KP else 0.0
     return st
 
 
@@ -320,6 +388,18 @@ def solve_point(pt, pose, prof, kind, model, force_mode, load, xi, eta, phi, mu,
     tang = for_model(thr[4:], model)
     gap0 = pt[PT_GAP] * pt[PT_NZ]
     hz = ws[12][10:18]
+    # the point's freeze record (module doc, "Frozen grids"): fz_slot -1 none
+    fzm = ws[15][3]
+    fz_slot = int(ws[15][1])
+    if fzm == FZ_OFF or fz_slot < 0 or fz_slot >= ws[16].shape[0]:
+        fz_slot = -1
+    elif fzm == FZ_FROZEN:
+        if not (ws[16][fz_slot, FZ_VALID] == 1.0
+                and abs(pt[PT_S] - ws[16][fz_slot, FZ_S]) <= FZ_DRIFT):
+            fz_slot = -1
+    else:
+        ws[16][fz_slot, FZ_VALID] = 0.0
+    frozen = fz_slot >= 0 and fzm == FZ_FROZEN and (int(ws[15][4]) & FZ_GRID_PART) != 0
     fn_est = _start(pt, model, force_mode, load, gap0, e_star, hz, out)
     if fn_est <= 0.0:
         return int(out[PO_STATUS])
@@ -332,6 +412,12 @@ def solve_point(pt, pose, prof, kind, model, force_mode, load, xi, eta, phi, mu,
     sel[2] = 0.0
     if model == HERTZ_FASTSIM:      # no grid, no switch: the line is not needed
         out[PO_NE] = -1.0
+    elif frozen:                    # the recorded measure and choice; the grids are recorded
+        for k in range(4):
+            out[PO_NE + k] = ws[16][fz_slot, FZ_NE + k]
+        sel[0] = ws[16][fz_slot, FZ_M1]
+        sel[1] = ws[16][fz_slot, FZ_M2]
+        sel[2] = ws[16][fz_slot, FZ_W]
     else:
         # lateral gap line and the measure
         line = ws[10]
@@ -369,12 +455,15 @@ def solve_point(pt, pose, prof, kind, model, force_mode, load, xi, eta, phi, mu,
     out[PO_KIND] = kind1
     res = ws[11][20:34]
     st = _run(m1, kind1, pt, pose, prof, fn_est, force_mode, load, gap0, xi, eta, phi, mu,
-              e_star, G, nu, tab_g, tab_v, tang, hz, box, dxy, resn, ws, grids, res)
+              e_star, G, nu, tab_g, tab_v, tang, hz, box, dxy, resn, ws, grids, res, fz_slot,
+              FZ_G1)
     _first_result(res, m1, out)
+    blended = False
     if m2 > 0 and st == OK:
         res2 = ws[11][34:48]
         st2 = _run(m2, kind2, pt, pose, prof, fn_est, force_mode, load, gap0, xi, eta, phi, mu,
-                   e_star, G, nu, tab_g, tab_v, tang, hz, box, dxy, resn, ws, grids2, res2)
+                   e_star, G, nu, tab_g, tab_v, tang, hz, box, dxy, resn, ws, grids2, res2,
+                   fz_slot, FZ_G2)
         if st2 == OK:
             # weight of the dominant model
             wd = sel[2] if m1 > m2 else 1.0 - sel[2]
@@ -382,6 +471,16 @@ def solve_point(pt, pose, prof, kind, model, force_mode, load, xi, eta, phi, mu,
                 out[k] = wd * res[k] + (1.0 - wd) * res2[k]
             out[PO_PARTNER] = m2
             out[PO_WEIGHT] = 1.0 - wd
+            blended = True
+    if fz_slot >= 0 and fzm == FZ_RECORD and st != BAD_INPUT and st != GRID_TOO_LARGE:
+        rec = ws[16][fz_slot]
+        rec[FZ_M1] = m1
+        rec[FZ_M2] = m2 if blended else 0       # a partner that failed was not used
+        rec[FZ_W] = sel[2]
+        rec[FZ_S] = pt[PT_S]
+        for k in range(4):
+            rec[FZ_NE + k] = out[PO_NE + k]
+        rec[FZ_VALID] = 1.0
     return _final_status(st, out)
 
 

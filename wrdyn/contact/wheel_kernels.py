@@ -16,7 +16,8 @@ from ..geometry.creepage_kernels import kinematic_creepage
 from ..geometry.kernels import PT_A, PT_B, PT_GAP, PT_NY, PT_NZ, PT_S, PT_X, PT_Y, PT_Z, \
     contact_points, solve_roll
 from .hertz.kernels import HZ_PEN, hertz
-from .point_kernels import (PO_AREA, PO_FN, PO_FX, PO_FY, PO_MZ, PO_PEN, PO_PMAX, PO_SIZE,
+from .point_kernels import (FZ_FROZEN, FZ_LOAD_PART, FZ_NSOLVE, FZ_OFF, FZ_RECORD, FZ_SCALED,
+                            PO_AREA, PO_FN, PO_FX, PO_FY, PO_MZ, PO_PEN, PO_PMAX, PO_SIZE,
                             PO_STATUS, solve_point_any)
 
 WH_FX, WH_FY, WH_FZ, WH_MX, WH_MY, WH_MZ, WH_NPTS, WH_STATUS, WH_FN, WH_QN = range(10)
@@ -183,8 +184,20 @@ def solve_side(pts, n, sgn, pose, prof, kind, model, force_mode, Q, creep, mu, m
     ws[15][2] = 0.0
     qn = Q * guess if 0.5 < guess < 2.0 else Q
     st = OK
+    # the load path's freeze record (point_kernels' "Frozen grids"): in the record of the
+    # wheel's first slot; frozen, the same number of solves and the same ending (scaled or
+    # not) as recorded, whatever the tolerances say
+    fzm = ws[15][3]
+    fz_slot = int(ws[15][0])
+    if fzm == FZ_OFF or fz_slot < 0 or fz_slot >= ws[16].shape[0] or not force_mode:
+        fz_slot = -1
+    replay = (fz_slot >= 0 and fzm == FZ_FROZEN and (int(ws[15][4]) & FZ_LOAD_PART) != 0
+              and ws[16][fz_slot, FZ_NSOLVE] >= 1.0)
+    n_iter = int(ws[16][fz_slot, FZ_NSOLVE]) if replay else (LOAD_ITER if force_mode else 1)
+    solves = 0
+    scaled = 0.0
     # one call site of _solve_points (inlined): the load updates, or one elastic solve
-    for _ in range(LOAD_ITER if force_mode else 1):
+    for it in range(n_iter):
         if force_mode:
             load_split(pts, n, qn, mat[0], ws[12][10:18], fn)
         else:
@@ -192,18 +205,33 @@ def solve_side(pts, n, sgn, pose, prof, kind, model, force_mode, Q, creep, mu, m
                 fn[i] = 1.0 if pts[i, PT_GAP] < 0.0 else 0.0
         st = _solve_points(pts, n, sgn, pose, prof, kind, model, force_mode, creep, mu, mat,
                            thr, dxy, resn, tab_g, tab_v, ws, grids, grids2, fn, pout, wout)
+        solves += 1
         if not force_mode:
             break
         fz = wout[WH_FZ]
-        if (st == BAD_INPUT or st == GRID_TOO_LARGE or not (fz > 0.0)
-                or abs(fz - Q) <= LOAD_TOL * Q):
+        if st == BAD_INPUT or st == GRID_TOO_LARGE or not (fz > 0.0):
+            break
+        if replay:
+            f = Q / fz
+            if it == n_iter - 1:
+                if ws[16][fz_slot, FZ_SCALED] > 0.0:
+                    _scale_points(pts, n, sgn, pose, f, ws, pout, wout)
+                    qn *= f
+                break
+            qn *= f
+            continue
+        if abs(fz - Q) <= LOAD_TOL * Q:
             break
         f = Q / fz
         if abs(f - 1.0) <= LOAD_SCALE:
             _scale_points(pts, n, sgn, pose, f, ws, pout, wout)
             qn *= f
+            scaled = 1.0
             break
         qn *= f
+    if fz_slot >= 0 and fzm == FZ_RECORD:
+        ws[16][fz_slot, FZ_NSOLVE] = solves
+        ws[16][fz_slot, FZ_SCALED] = scaled
     if force_mode:
         wout[WH_QN] = qn
     wout[WH_NPTS] = n

@@ -45,9 +45,9 @@ def wheelset_from(options):
 
 @lru_cache(maxsize=4)
 def _model(key):
-    from .layout import block_step_function, data, image, table_data, workspace
+    from .layout import data, fmu_workspace, image, table_data
     ws = wheelset_from(dict(key))
-    block, specs, template = image((data(ws), workspace(), table_data(ws)))
+    block, specs, template = image((data(ws), fmu_workspace(), table_data(ws)))
     return block, specs, template, _step(specs, template)
 
 
@@ -87,9 +87,10 @@ def _template(t):
 
 
 def fmu_model(path):
-    """(image block, block_step, build options) of a built contact FMU, read from its
-    resources (wrdyn_image.bin, wrdyn_layout.json): the data the FMU's binary runs on,
-    whatever it was built with. Cached per file (path, size, mtime)."""
+    """(image block, block_step, build options, offset of the freeze mode in the block) of a
+    built contact FMU, read from its resources (wrdyn_image.bin, wrdyn_layout.json): the data
+    the FMU's binary runs on, whatever it was built with. Cached per file (path, size,
+    mtime)."""
     import json
     import zipfile
     from pathlib import Path
@@ -132,11 +133,18 @@ def fmu_model(path):
         raise WrdynError(f"fmu {str(path)!r}: its image was written for another GUID")
     specs = [(int(o), d, tuple(sh)) for o, d, sh in rec["specs"]]
     template = _template(rec["template"])
-    _FMU_MODELS[key] = (block, _step(specs, template), dict(rec["build_options"]))
+    _FMU_MODELS[key] = (block, _step(specs, template), dict(rec["build_options"]),
+                        _freeze_at(specs, template))
     return _FMU_MODELS[key]
 
 
-def evaluate(inputs=None, parameters=None, jacobian=False, fmu=None, **build_options):
+def _freeze_at(specs, template):
+    from .layout import freeze_offset
+    return freeze_offset(specs, template)
+
+
+def evaluate(inputs=None, parameters=None, jacobian=False, fmu=None, jacobian_step=1.0,
+             **build_options):
     """Run the FMU's kernel in-process: inputs and parameters by FMU name (defaults as in the
     model description); returns every output by name (SI; Integer outputs as int) and
     ``status_text``.
@@ -154,7 +162,10 @@ def evaluate(inputs=None, parameters=None, jacobian=False, fmu=None, **build_opt
 
     jacobian: also ``res["jacobian"][output][input]``, the derivative of every Real output by
     ws.y, ws.yaw, ws.vy, ws.vyaw, load.left and load.right (SI), by the central differences of
-    the FMU's fmi2GetDirectionalDerivative (steps :data:`variables.FD_STEP`)."""
+    the FMU's fmi2GetDirectionalDerivative (steps :data:`variables.FD_STEP`; the perturbed
+    evaluations reuse the grids, switch choices and load paths of the base one, so KP's and
+    the exact solver's derivatives do not see their grids resized between the two);
+    jacobian_step: the steps are FD_STEP times this factor (1: the FMU's)."""
     inp, par = default_vectors()
     names_in = [v[0] for v in V.INPUTS]
     names_par = [v[0] for v in V.REAL_PARAMETERS] + [v[0] for v in V.INTEGER_PARAMETERS]
@@ -177,9 +188,10 @@ def evaluate(inputs=None, parameters=None, jacobian=False, fmu=None, **build_opt
         if build_options:
             raise WrdynError("give fmu= or build options, not both: the FMU's resources hold its "
                              f"build options; got {sorted(build_options)}")
-        block, step, _ = fmu_model(fmu)
+        block, step, _, fz_at = fmu_model(fmu)
     else:
         block, specs, template, step = model(**build_options)
+        fz_at = _freeze_at(specs, template)
     mem = block.copy()
     out = np.zeros(V.N_OUT)
     st = step(inp, par, out, mem)
@@ -189,25 +201,35 @@ def evaluate(inputs=None, parameters=None, jacobian=False, fmu=None, **build_opt
         res[name] = int(out[n + j])
     res["status_text"] = STATUS_TEXT.get(int(st), str(st))
     if jacobian:
-        res["jacobian"] = _jacobian(step, inp, par, mem, names_in)
+        f = check_range("jacobian_step", jacobian_step, 1e-3, 1e3)
+        res["jacobian"] = _jacobian(step, inp, par, mem, names_in, fz_at, f)
     return res
 
 
-def _jacobian(step, inp, par, mem, names_in):
-    """{output: {input: d output / d input}} by central differences (as the FMU's)."""
+def _jacobian(step, inp, par, mem, names_in, fz_at, factor=1.0):
+    """{output: {input: d output / d input}} by central differences (as the FMU's): the
+    perturbed evaluations run on the grids, switch choices and load paths the base
+    evaluation recorded (freeze mode at mem[fz_at]: wrdyn.contact.point_kernels, "Frozen
+    grids")."""
+    from .layout import FZ_FROZEN, FZ_RECORD
     jac = {name: {} for name, _, _ in V.OUTPUTS}
     out_p, out_m = np.zeros(V.N_OUT), np.zeros(V.N_OUT)
-    for name in V.JACOBIAN_INPUTS:
-        k = names_in.index(name)
-        h = V.FD_STEP[name]
-        x = inp[k]
-        inp[k] = x + h
-        s1 = step(inp, par, out_p, mem)
-        inp[k] = x - h
-        s2 = step(inp, par, out_m, mem)
-        inp[k] = x
-        if s1 in (3, 6) or s2 in (3, 6):
-            raise WrdynError(f"the Jacobian's perturbed {name} (+-{h:g}) leaves the valid range")
-        for i, (out_name, _, _) in enumerate(V.OUTPUTS):
-            jac[out_name][name] = float((out_p[i] - out_m[i]) / (2.0 * h))
+    mem[fz_at] = FZ_FROZEN
+    try:
+        for name in V.JACOBIAN_INPUTS:
+            k = names_in.index(name)
+            h = V.FD_STEP[name] * factor
+            x = inp[k]
+            inp[k] = x + h
+            s1 = step(inp, par, out_p, mem)
+            inp[k] = x - h
+            s2 = step(inp, par, out_m, mem)
+            inp[k] = x
+            if s1 in (3, 6) or s2 in (3, 6):
+                raise WrdynError(f"the Jacobian's perturbed {name} (+-{h:g}) leaves the valid "
+                                 "range")
+            for i, (out_name, _, _) in enumerate(V.OUTPUTS):
+                jac[out_name][name] = float((out_p[i] - out_m[i]) / (2.0 * h))
+    finally:
+        mem[fz_at] = FZ_RECORD
     return jac

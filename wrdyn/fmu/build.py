@@ -180,7 +180,9 @@ def _c_array(name, ctype, values):
     return f"static const {ctype} {name}[] = {{{', '.join(values)}}};"
 
 
-def config_header(guid, nmem):
+def config_header(guid, nmem, freeze_at):
+    """wrdyn_config.h; freeze_at: the freeze mode's offset in the block (layout.freeze_offset)."""
+    from ..contact.point_kernels import FZ_FROZEN, FZ_RECORD
     inp, par = _defaults()
     names = ", ".join(f'"{n}"' for n, *_ in V.INPUTS)
     par_names = ", ".join(f'"{n}"' for n, *_ in V.REAL_PARAMETERS + V.INTEGER_PARAMETERS)
@@ -191,6 +193,8 @@ def config_header(guid, nmem):
         f"#define N_IN {V.N_IN}", f"#define N_PAR {V.N_PAR}",
         f"#define N_RPAR {len(V.REAL_PARAMETERS)}", f"#define N_OUT {V.N_OUT}",
         f"#define N_ROUT {len(V.OUTPUTS)}", f"#define NMEM {nmem}",
+        f"#define MEM_FREEZE {int(freeze_at)}",
+        f"#define FZ_RECORD {FZ_RECORD!r}", f"#define FZ_FROZEN {FZ_FROZEN!r}",
         f'#define WRDYN_GUID "{guid}"',
         f"#define IN_LOAD_LEFT {idx['load.left']}", f"#define IN_LOAD_RIGHT {idx['load.right']}",
         f"#define PAR_DX {[n for n, *_ in V.REAL_PARAMETERS].index('dx')}",
@@ -204,6 +208,11 @@ def config_header(guid, nmem):
         _c_array("FD_STEP", "double", [repr(V.FD_STEP[n]) for n, *_ in V.INPUTS]),
         f"static const char *IN_NAMES[] = {{{names}}};",
         f"static const char *PAR_NAMES[] = {{{par_names}}};", ""])
+
+
+def freeze_offset(specs, template):
+    from .layout import freeze_offset as at
+    return at(specs, template)
 
 
 def _defaults():
@@ -338,7 +347,8 @@ def build(out_dir, progress=None, sanitize=False, **build_options):
         stubs, funcs, datas = stubs_source(ir)
         facts["stubbed_functions"], facts["stubbed_data"] = funcs, datas
         (tmp / "stubs.c").write_text(stubs)
-        (tmp / "wrdyn_config.h").write_text(config_header(guid, int(block.shape[0])))
+        (tmp / "wrdyn_config.h").write_text(config_header(
+            guid, int(block.shape[0]), freeze_offset(k["specs"], k["template"])))
         fmu_root, so = _tree(tmp, MODEL_ID)
         step_log("linking the FMI 2.0 wrapper (gcc)")
         _link([SOURCES / "wrdyn_fmu.c"], tmp, so, sanitize)

@@ -7,12 +7,16 @@ table over dy x yaw and its scratch (:func:`wrdyn.contact.layout.table_data`; pa
 ``geometry`` 1 uses it in normal_mode 0, online outside its range: the dynamics' own
 :func:`wrdyn.contact.wheelset_kernels.wheelset_geometry`). No allocation, no raising:
 bad input returns BAD_INPUT (the wrapper answers fmi2Error), no contact is a result.
+Wheel side s solves its points in the workspace's
+warm-start / freeze slots s * MAX_POINTS.. (the FMU's directional derivatives freeze the
+grids: :func:`wrdyn.fmu.layout.fmu_workspace`).
 """
 import math
 
 from ..kernels import kernel
 from ..kernels.status import BAD_INPUT, NO_CONTACT, OK
-from ..contact.wheel_kernels import LOAD_MIN, WH_SIZE
+from ..contact.point_kernels import FZ_NSOLVE, FZ_RECORD, FZ_VALID
+from ..contact.wheel_kernels import LOAD_MIN, MAX_POINTS, WH_SIZE
 from ..contact.wheelset_kernels import wheel_outputs, wheelset_geometry, worse_status
 from .variables import (INPUTS, OUTPUTS, REAL_PARAMETERS, ROLLING_RADIUS_MIN, WHEEL_REAL,
                         limit_vectors)
@@ -49,6 +53,10 @@ def fmu_step(inp, par, out, D, W, T):
     tspec, thead, tpts, pts2, npts, tgeo, tmp2, ntmp = T
     for k in range(out.shape[0]):
         out[k] = 0.0
+    if ws[15][3] == FZ_RECORD:      # this evaluation's records replace the last one's
+        for k in range(ws[16].shape[0]):
+            ws[16][k, FZ_VALID] = 0.0
+            ws[16][k, FZ_NSOLVE] = 0.0
     nos = N_RO + 2
     if _bad(inp, par):
         out[nos] = BAD_INPUT
@@ -100,10 +108,13 @@ def fmu_step(inp, par, out, D, W, T):
             for f in range(pts.shape[1]):
                 pts[i, f] = pts2[side, i, f]
         q = q_left if side == 0 else q_right
+        # the wheel's points' warm-start and freeze slots (point_kernels' "Frozen grids")
+        ws[15][0] = side * MAX_POINTS
         st = wheel_outputs(side, pts, n, (dy, yaw, roll, zc), (vx, vy, vz, vroll, vyaw, omega), q,
                            mode == 0, model, kind, mu, prof, mat, thr, dxy, resn, tab_g, tab_v,
                            ws, grids, grids2, creep, fn, pout, wout, pose, cst[C_TIP],
                            out[side * PER_WHEEL:(side + 1) * PER_WHEEL], r2)
+        ws[15][0] = -1.0
         out[N_RO + side] = r2[0]
         worst = worse_status(worst, st)
     out[nos] = worst
