@@ -7,15 +7,19 @@ table over dy x yaw and its scratch (:func:`wrdyn.contact.layout.table_data`; pa
 ``geometry`` 1 uses it in normal_mode 0, online outside its range: the dynamics' own
 :func:`wrdyn.contact.wheelset_kernels.wheelset_geometry`). No allocation, no raising:
 bad input returns BAD_INPUT (the wrapper answers fmi2Error), no contact is a result.
-Wheel side s solves its points in the workspace's
+Model 1 runs the lean Hertz + FASTSIM chain (an int8 model code), the others the full one;
+both are in the one compiled step. Wheel side s solves its points in the workspace's
 warm-start / freeze slots s * MAX_POINTS.. (the FMU's directional derivatives freeze the
 grids: :func:`wrdyn.fmu.layout.fmu_workspace`).
 """
 import math
 
+import numpy as np
+
 from ..kernels import kernel
 from ..kernels.status import BAD_INPUT, NO_CONTACT, OK
 from ..contact.point_kernels import FZ_NSOLVE, FZ_RECORD, FZ_VALID
+from ..contact.tangential.kernels import for_model
 from ..contact.wheel_kernels import LOAD_MIN, MAX_POINTS, WH_SIZE
 from ..contact.wheelset_kernels import wheel_outputs, wheelset_geometry, worse_status
 from .variables import (INPUTS, OUTPUTS, REAL_PARAMETERS, ROLLING_RADIUS_MIN, WHEEL_REAL,
@@ -31,6 +35,7 @@ O_GEO = 2 * PER_WHEEL
 
 
 IN_LO, IN_HI, PAR_LO, PAR_HI = (tuple(v) for v in limit_vectors())
+HERTZ_CODE = np.int8(1)     # model 1 as the lean chain's code (point_kernels.solve_point_any)
 
 
 @kernel
@@ -102,6 +107,10 @@ def fmu_step(inp, par, out, D, W, T):
     out[O_GEO + 2] = vroll
     out[O_GEO + 3] = vz
     worst = OK
+    # model 1 on plain FASTSIM (the tangential settings in thr reach auto only) takes the lean
+    # chain: the int8 code compiles Hertz + FASTSIM without the grid models
+    # (wrdyn.contact.point_kernels.solve_point_any), the same results
+    lean = model == 1 and for_model(thr[4:], 1).shape[0] == 0
     for side in range(2):
         n = npts[side]
         for i in range(n):
@@ -110,10 +119,18 @@ def fmu_step(inp, par, out, D, W, T):
         q = q_left if side == 0 else q_right
         # the wheel's points' warm-start and freeze slots (point_kernels' "Frozen grids")
         ws[15][0] = side * MAX_POINTS
-        st = wheel_outputs(side, pts, n, (dy, yaw, roll, zc), (vx, vy, vz, vroll, vyaw, omega), q,
-                           mode == 0, model, kind, mu, prof, mat, thr, dxy, resn, tab_g, tab_v,
-                           ws, grids, grids2, creep, fn, pout, wout, pose, cst[C_TIP],
-                           out[side * PER_WHEEL:(side + 1) * PER_WHEEL], r2)
+        if lean:
+            st = wheel_outputs(side, pts, n, (dy, yaw, roll, zc), (vx, vy, vz, vroll, vyaw,
+                               omega), q, mode == 0, HERTZ_CODE, kind, mu, prof, mat, thr,
+                               dxy, resn, tab_g, tab_v, ws, grids, grids2, creep, fn, pout,
+                               wout, pose, cst[C_TIP],
+                               out[side * PER_WHEEL:(side + 1) * PER_WHEEL], r2)
+        else:
+            st = wheel_outputs(side, pts, n, (dy, yaw, roll, zc), (vx, vy, vz, vroll, vyaw,
+                               omega), q, mode == 0, model, kind, mu, prof, mat, thr, dxy,
+                               resn, tab_g, tab_v, ws, grids, grids2, creep, fn, pout, wout,
+                               pose, cst[C_TIP], out[side * PER_WHEEL:(side + 1) * PER_WHEEL],
+                               r2)
         ws[15][0] = -1.0
         out[N_RO + side] = r2[0]
         worst = worse_status(worst, st)
