@@ -475,11 +475,13 @@ def test_directional_derivatives_freeze_the_grid_models(seed_fmu, model):
     on the same frozen grids (evaluate(fmu=..., jacobian_step=4)), within 2 % of each
     column's largest entry, and equal to the twin's (rtol 1e-9).
 
-    Why that reference: the FMU's own outputs at 4x the step are not smooth, they are
-    evaluated on grids resized per position. Their differences at h and 4h disagree by
-    33 % (KP, ws.y) and 105 % (exact, load.left), so they cannot check a derivative. Before
-    the freeze, the FMU's derivative was off that reference by 32 % and 105 %, and by 92 %
-    to 105 % in the exact solver's load columns against the frozen one.
+    Why that reference: the FMU's own outputs are evaluated on grids resized per position,
+    so they jump at the step's scale. Their own differences at h and 4h disagree by 33 %
+    (KP, ws.y) and 105 % (exact, load.left), and they cannot check a derivative. Against
+    them, the derivative is off by 32.9 % (KP) and 105 % (exact) before the freeze, and by
+    28 % and 109 % after. Against the frozen reference, it was off by 6.7 % (KP, ws.y) and
+    125 % (exact, ws.y) before the freeze (the mutation: the C wrapper not setting the
+    mode).
 
     The ws.y column is checked within WS_Y_TOL. The frozen KP and exact forces are only
     piecewise smooth in ws.y at the step's scale (1e-5 m): grid nodes enter KP's strips
