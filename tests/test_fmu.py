@@ -77,7 +77,9 @@ def test_twin_carries_the_loads_and_equals_solve_contacts():
     """Each wheel's track-z force is its prescribed load (normal_mode 0; to 1e-4, the vertical
     share of the tangential forces: measured 4.4 N of 70 kN), with different loads left and
     right; and the twin's forces and moments are wrdyn.solve_contacts' on the same wheelset,
-    position, loads, friction and model (online geometry), wheel by wheel."""
+    position, loads, friction and model (online geometry), wheel by wheel: for Hertz +
+    FASTSIM bit for bit (the FMU's step runs model 1 through the lean chain, int8 model
+    code; solve_contacts through the full one)."""
     ws = wheelset_from({})
     for model_id, name in ((1, "hertz-fastsim"), (2, "kp")):
         for y, yaw in ((0.003, 0.0), (-0.002, 0.004), (0.006, 0.01)):
@@ -88,12 +90,13 @@ def test_twin_carries_the_loads_and_equals_solve_contacts():
             s = wrdyn.solve_contacts(ws, dy=y, yaw=yaw, vertical_load=[[70e3, 90e3]],
                                      models=(name,), mu=0.4)
             assert s["status"][0, 0].tolist() == [0, 0] and r["status"] == 0
+            tol = dict(rel=0.0, abs=0.0) if model_id == 1 else dict(rel=1e-9, abs=1e-6)
             for side, k in (("left", 0), ("right", 1)):
                 f, m = s["force"][0, 0, k], s["moment"][0, 0, k]
                 for i, ax in enumerate("xyz"):
                     where = (name, y, side, ax)
-                    assert r[f"{side}.F{ax}"] == pytest.approx(f[i], rel=1e-9, abs=1e-6), where
-                    assert r[f"{side}.M{ax}"] == pytest.approx(m[i], rel=1e-9, abs=1e-6), where
+                    assert r[f"{side}.F{ax}"] == pytest.approx(f[i], **tol), where
+                    assert r[f"{side}.M{ax}"] == pytest.approx(m[i], **tol), where
             assert abs(r["right.Fy"]) > 100.0 and abs(r["left.Fx"]) > 1000.0   # not trivially 0
 
 
