@@ -77,7 +77,9 @@ def test_twin_carries_the_loads_and_equals_solve_contacts():
     """Each wheel's track-z force is its prescribed load (normal_mode 0; to 1e-4, the vertical
     share of the tangential forces: measured 4.4 N of 70 kN), with different loads left and
     right; and the twin's forces and moments are wrdyn.solve_contacts' on the same wheelset,
-    position, loads, friction and model (online geometry), wheel by wheel."""
+    position, loads, friction and model (online geometry), wheel by wheel: for Hertz +
+    FASTSIM bit for bit (the FMU's step runs model 1 through the lean chain, int8 model
+    code; solve_contacts through the full one)."""
     ws = wheelset_from({})
     for model_id, name in ((1, "hertz-fastsim"), (2, "kp")):
         for y, yaw in ((0.003, 0.0), (-0.002, 0.004), (0.006, 0.01)):
@@ -88,12 +90,13 @@ def test_twin_carries_the_loads_and_equals_solve_contacts():
             s = wrdyn.solve_contacts(ws, dy=y, yaw=yaw, vertical_load=[[70e3, 90e3]],
                                      models=(name,), mu=0.4)
             assert s["status"][0, 0].tolist() == [0, 0] and r["status"] == 0
+            tol = dict(rel=0.0, abs=0.0) if model_id == 1 else dict(rel=1e-9, abs=1e-6)
             for side, k in (("left", 0), ("right", 1)):
                 f, m = s["force"][0, 0, k], s["moment"][0, 0, k]
                 for i, ax in enumerate("xyz"):
                     where = (name, y, side, ax)
-                    assert r[f"{side}.F{ax}"] == pytest.approx(f[i], rel=1e-9, abs=1e-6), where
-                    assert r[f"{side}.M{ax}"] == pytest.approx(m[i], rel=1e-9, abs=1e-6), where
+                    assert r[f"{side}.F{ax}"] == pytest.approx(f[i], **tol), where
+                    assert r[f"{side}.M{ax}"] == pytest.approx(m[i], **tol), where
             assert abs(r["right.Fy"]) > 100.0 and abs(r["left.Fx"]) > 1000.0   # not trivially 0
 
 
@@ -457,6 +460,70 @@ def test_directional_derivatives(seed_fmu):
         s.getDirectionalDerivative(outs, [vr["mu"]], [1.0])       # a parameter: not a known
     with pytest.raises(FMICallException):
         s.terminate()                                 # the error state allows no terminate
+    s.freeInstance()
+
+
+#: the grid models' ws.y column against the frozen 4x-step reference (measured at X0_GRID:
+#: KP 2.8 %, exact 9.3 %; every other column within 0.5 %)
+WS_Y_TOL = {2: 0.05, 3: 0.12}
+X0_GRID = {"ws.y": 0.003, "ws.yaw": 0.002, "ws.vx": 30.0, "ws.vy": 0.01}
+
+
+@pytest.mark.parametrize("model", [2, 3])
+def test_directional_derivatives_freeze_the_grid_models(seed_fmu, model):
+    """KP (2) and the exact solver (3): fmi2GetDirectionalDerivative's perturbed evaluations
+    reuse the base evaluation's grids, switch choice, KP eps, load path and (exact) solution
+    (wrdyn.contact.point_kernels, "Frozen grids"), on the seed pair's build at the point of
+    test_directional_derivatives. Checked against central differences at four times the step
+    on the same frozen grids (evaluate(fmu=..., jacobian_step=4)), within 2 % of each
+    column's largest entry, and equal to the twin's (rtol 1e-9).
+
+    Why that reference: the FMU's own outputs are evaluated on grids resized per position,
+    so they jump at the step's scale. Their own differences at h and 4h disagree by 33 %
+    (KP, ws.y) and 105 % (exact, load.left), and they cannot check a derivative. Against
+    them, the derivative is off by 32.9 % (KP) and 105 % (exact) before the freeze, and by
+    28 % and 109 % after. Against the frozen reference, it was off by 6.7 % (KP, ws.y) and
+    125 % (exact, ws.y) before the freeze (the mutation: the C wrapper not setting the
+    mode).
+
+    The ws.y column is checked within WS_Y_TOL. The frozen KP and exact forces are only
+    piecewise smooth in ws.y at the step's scale (1e-5 m): grid nodes enter KP's strips
+    with a square-root onset, exact elements enter the contact area and change between
+    stick and slip, and the contact point's curvatures change along the profiles. Measured:
+    2.8 % (KP) and 9.3 % (exact) here, and 1 % to 30 % over ws.y in +-4 mm. A restored
+    FMU state gets its own records: the base evaluation runs again before the perturbed
+    ones."""
+    s, vr = _slave(seed_fmu)
+    ins = list(V.JACOBIAN_INPUTS)
+    outs = [vr[n] for n in REAL_OUT]
+    s.setInteger([vr["model"]], [model])
+    s.setReal([vr[k] for k in X0_GRID], list(X0_GRID.values()))
+    s.doStep(0.0, 1e-3)
+    twin = evaluate(X0_GRID, {"model": model}, jacobian=True, fmu=seed_fmu[0])["jacobian"]
+    ref = evaluate(X0_GRID, {"model": model}, jacobian=True, jacobian_step=4.0,
+                   fmu=seed_fmu[0])["jacobian"]
+    own = s.getReal(outs)
+    cols = {}
+    for name in ins:
+        d = np.array(s.getDirectionalDerivative(outs, [vr[name]], [1.0]))
+        cols[name] = d
+        fd = np.array([ref[o][name] for o in REAL_OUT])
+        scale = np.max(np.abs(fd))
+        assert scale > 0, name
+        tol = WS_Y_TOL[model] if name == "ws.y" else 0.02
+        np.testing.assert_allclose(d, fd, rtol=0, atol=tol * scale, err_msg=name)
+        np.testing.assert_allclose(d, [twin[o][name] for o in REAL_OUT], rtol=1e-9,
+                                   atol=1e-9 * scale, err_msg=name)
+    assert s.getReal(outs) == own                       # the outputs are untouched
+    # a state restored after a step elsewhere: its records are made again (not x1's)
+    state = s.getFMUState()
+    s.setReal([vr["ws.y"], vr["load.left"]], [0.0015, 75e3])
+    s.doStep(1e-3, 1e-3)
+    s.setFMUState(state)
+    again = np.array(s.getDirectionalDerivative(outs, [vr["load.left"]], [1.0]))
+    np.testing.assert_allclose(again, cols["load.left"], rtol=1e-12,
+                               atol=1e-12 * np.max(np.abs(again)))
+    s.terminate()
     s.freeInstance()
 
 
