@@ -128,3 +128,26 @@ def test_bogie_entering_a_curve_against_rk4_at_half_a_millisecond():
     for k in yq:
         assert abs(r[k].max() - ref[k].max()) <= 0.02 * big, k
     assert r.info["solves_per_wheel_s"] <= 250
+
+
+@pytest.mark.parametrize("contact", ["kp", "exact", "auto"])
+def test_grid_models_on_the_wheelset_against_rk4_at_a_millisecond(uic_wheelset, contact):
+    """KP, the exact solver and the switch (auto) on the S1002/UIC60 wheelset (geometry table,
+    ERRI-low track, 30 m/s from a 2 mm offset, 0.2 s): lateral and yaw within 1 % of the
+    largest displacement of RK4 at 1 ms with every stage solved, the largest Y/Q within 2 %,
+    with fewer than half RK4 at 1 ms's contact solves (4005 per wheel per second). Measured:
+    KP 0.10 / 0.28 / 0.61 %, exact 0.07 / 0.17 / 1.46 %, auto 0.06 / 0.22 / 1.14 %, at 1005,
+    1005 and 1230 solves per wheel per second."""
+    m = dyn.WheelsetModel(wheelset=uic_wheelset, mass=M, yaw_inertia=I, ky=KY, kyaw=5e6,
+                          axle_load=160e3, contact=contact, mu=0.3, fastsim_cells=20)
+    irr = dyn.Irregularity.generate("erri-low", length=110.0, seed=1)
+    kw = dict(speed=30.0, t_end=0.2, track=dyn.Track(irregularity=irr), initial={"y": 2e-3})
+    ref = dyn.simulate(m, method="rk4", dt=1e-3, **kw)
+    r = dyn.simulate(m, method="imex", **kw)
+    assert deviation(r, ref, "y") <= 0.01
+    assert deviation(r, ref, "yaw") <= 0.01
+    yq = [k for k in ref.names if k.endswith(".YQ")]
+    big = max(ref[k].max() for k in yq)
+    for k in yq:
+        assert abs(r[k].max() - ref[k].max()) <= 0.02 * big, k
+    assert r.info["solves_per_wheel_s"] < ref.info["solves_per_wheel_s"] / 2
