@@ -61,12 +61,24 @@ def deviation(a, b, name):
     return float(np.max(np.abs(ya - yb)) / max(np.max(np.abs(yb)), 1e-12))
 
 
-def yq_deviation(a, b):
+def sliding_mean(r, key, V, window=2.0):
+    """Y/Q as EN 14363 assesses it: the sliding mean over 2 m of track (window [m], V [m/s]),
+    on a 0.25 ms resampling of the records. The raw signal's largest value is not converged
+    at the reference's step: on the Manchester vehicle (55 m/s) RK4 at 0.5 and 0.25 ms give
+    maxima 11.6 % apart (spikes where the table's contact points jump); their 2 m means agree."""
+    t = np.arange(0.0, r.t[-1], 2.5e-4)
+    x = np.interp(t, r.t, r[key])
+    n = max(1, int(round(window / V / 2.5e-4)))
+    return np.convolve(x, np.ones(n) / n, mode="valid") if len(x) >= n else x
+
+
+def yq_deviation(a, b, V=None):
     """The largest Y/Q of the run against the reference's, per wheel: the worst relative
-    difference of the maxima."""
+    difference of the maxima (the 2 m sliding mean's with V [m/s], else the raw signal's)."""
     keys = [k for k in b.names if k.endswith(".YQ")]
-    big = max(float(np.max(b[k])) for k in keys)
-    return max(abs(float(np.max(a[k])) - float(np.max(b[k]))) for k in keys) / max(big, 1e-12)
+    f = (lambda r, k: r[k]) if V is None else (lambda r, k: sliding_mean(r, k, V))
+    big = max(float(np.max(f(b, k))) for k in keys)
+    return max(abs(float(np.max(f(a, k))) - float(np.max(f(b, k)))) for k in keys) / max(big, 1e-12)
 
 
 def timed(m, V, tr, t_end, init, repeat, **kw):
@@ -90,7 +102,7 @@ def main():
     print(f"reference workload (20 numpy 200x200 products): {reference_workload() * 1e3:.1f} ms")
     print(f"{'case':9s} {'model':14s} {'method':6s} {'sim s':>6s} {'wall s':>8s} {'RTF':>8s} "
           f"{'target':>7s} {'solves/s':>9s} {'steps':>6s} {'rej':>5s} {'dev y':>7s} "
-          f"{'dev yaw':>8s} {'dev Y/Q':>8s}", flush=True)
+          f"{'dev yaw':>8s} {'dev Y/Q':>8s} {'Y/Q 2 m':>8s}", flush=True)
     for name in a.cases.split(","):
         for contact in a.models.split(","):
             m, V, tr, t_end, init, cy, cyaw = case(name, contact)
@@ -103,7 +115,8 @@ def main():
                       f"{t_end / wall:8.2f} {'' if tgt is None else f'{tgt:7.2f}':>7s} "
                       f"{r.info['solves_per_wheel_s']:9.0f} {r.info['steps']:6d} "
                       f"{r.info['rejected']:5d} {deviation(r, ref, cy):7.2%} "
-                      f"{deviation(r, ref, cyaw):8.2%} {yq_deviation(r, ref):8.2%}", flush=True)
+                      f"{deviation(r, ref, cyaw):8.2%} {yq_deviation(r, ref):8.2%} "
+                      f"{yq_deviation(r, ref, V):8.2%}", flush=True)
     if a.ramp:
         m = dyn.preset("manchester-bogie", contact="hertz-fastsim")
         out = {}

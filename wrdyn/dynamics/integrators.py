@@ -26,6 +26,7 @@ import math
 
 from ..kernels import inline_kernel, kernel
 from ..kernels.status import DERAILED, NO_CONTACT
+from ..contact.point_kernels import FZ_FROZEN, FZ_NSOLVE, FZ_OFF, FZ_RECORD, FZ_VALID
 from .contact import PER_WHEEL, R_MODEL, R_ROLL, R_SL, R_STATUS, R_Z
 from .track import CH_GAUGE
 from .equations import (LM_LINEAR, LM_PERTURBED, LM_SOLVE, N_O, N_U, O_MY, O_MZ, U_DY, U_FY,
@@ -372,14 +373,20 @@ RW_EXP = 0.25            # the embedded solution's order + 1 = 4
 
 # imex: counters and state kept in cnt[N_CNT] across calls (a run in chunks keeps its model)
 (C_ACC, C_REJ, C_SOLVES, C_MODELS, C_JACS, C_LINREJ, C_STAGES, C_H, C_READY, C_SINCE,
- C_ERRREJ) = range(11)
-N_CNT = 11
+ C_ERRREJ, C_WHY) = range(12)
+N_CNT = 12
+#: cnt[C_WHY]: why the last step was rejected (the message of a run that cannot continue)
+WHY_NONE, WHY_ERROR, WHY_STAGES_NAN, WHY_SOLVE_NAN, WHY_MODEL, WHY_SINGULAR = range(6)
+#: cnt[N_CNT:] (when the caller makes it that long): the last TRACE attempted steps, TR_SIZE
+#: numbers each (t, h, err, lin, jump, accepted), a ring at attempt number mod TRACE
+TRACE, TR_SIZE = 16, 6
 #: a contact-point jump [m] on a wheel's profile between two steps that refreshes the local
 #: contact model (a new point, flange contact)
 JUMP = 1e-3
 H_JUMP = 1e-3    # s, the longest step accepted across a change of the contact
 JUMP_RATIO = 20.0  # a model error this many times the smooth prediction is a jump
 H_FLOOR = 1e-6   # s, the shortest step: accepted on a fresh model whatever its error
+H_LIN = 1e-4     # s, the shortest step the local model's error alone leads to on accepted steps
 
 
 @kernel
@@ -455,6 +462,24 @@ def local_model(t, x, S, f0, rec2):
             gauge = True
             break
     solves = 0
+    # the grid models (KP, exact, auto) are differenced on frozen grids: a base solve records
+    # each point's grids, switch choice, load path and exact solution, and the perturbed
+    # solves reuse them, so that the quotients are the slopes of one smooth function and not
+    # the jumps of grids resized between two positions (wrdyn.contact.point_kernels,
+    # "Frozen grids"); Hertz + FASTSIM has no records (no grid to freeze)
+    frozen = _set_freeze(S, FZ_RECORD)
+    if frozen:
+        for w in range(nw):
+            for i in range(N_U):
+                du[w, i] = 0.0
+        mode[0] = LM_PERTURBED
+        rhs(t, x, S, f0, rec2)
+        mode[0] = LM_SOLVE
+        solves += 1
+        for w in range(nw):
+            for k in range(N_O):
+                du[w, N_U + k] = ocur[w, k]
+        _set_freeze(S, FZ_FROZEN)
     for j in range(N_U):
         if j == U_V or (j == U_OMEGA and not free) or (j == U_GAUGE and not gauge):
             for w in range(nw):
@@ -471,9 +496,27 @@ def local_model(t, x, S, f0, rec2):
         solves += 1
         for w in range(nw):
             for k in range(N_O):
-                B[w, k, j] = (ocur[w, k] - o0[w, k]) / du[w, j]
+                base = du[w, N_U + k] if frozen else o0[w, k]
+                B[w, k, j] = (ocur[w, k] - base) / du[w, j]
             du[w, j] = 0.0
+    if frozen:
+        _set_freeze(S, FZ_OFF)
     return solves
+
+
+@kernel
+def _set_freeze(S, fzm):
+    """Set the contact workspace's freeze mode (FZ_RECORD clears the records first); False
+    (nothing set) when the workspace has no frozen-grid records."""
+    ws = S[12][12]
+    if ws[16].shape[0] == 0:
+        return False
+    if fzm == FZ_RECORD:
+        for k in range(ws[16].shape[0]):
+            ws[16][k, FZ_VALID] = 0.0
+            ws[16][k, FZ_NSOLVE] = 0.0
+    ws[15][3] = fzm
+    return True
 
 
 @kernel
@@ -611,6 +654,7 @@ def imex(t0, t_end, h0, h_max, rtol, atol, ftol, x, S, dt_out, T, X, R, rec, rec
                     Wm[r, c] = -RW_GAMMA * h * J[r, c]
                 Wm[r, r] += 1.0
             if not _lu(Wm, piv, n):
+                cnt[C_WHY] = WHY_SINGULAR
                 return nrec, ST_STEP
             # the Rosenbrock stages on the local model: stage 1 the solve at (t, x), the others
             # the model; k_i = W^-1 (h f(x + sum_j A_ij k_j) + h J sum_j G_ij k_j),
@@ -661,8 +705,10 @@ def imex(t0, t_end, h0, h_max, rtol, atol, ftol, x, S, dt_out, T, X, R, rec, rec
                 sc = atol[k] + rtol * max(abs(x[k]), abs(xv))
                 err += (e / sc) ** 2
             err = math.sqrt(err / n)
+            bad = False
             if not math.isfinite(err):
                 err = 1e10
+                cnt[C_WHY] = WHY_STAGES_NAN
             lin = 0.0
             if err <= 1.0:
                 # the one contact solve of the step, at its end: it checks the local model
@@ -670,11 +716,17 @@ def imex(t0, t_end, h0, h_max, rtol, atol, ftol, x, S, dt_out, T, X, R, rec, rec
                 rhs(t + h, xn, S, fn, rec2)
                 cnt[C_SOLVES] += 1
                 lin = _mismatch(S) / ftol
-                if not math.isfinite(lin):
+                for k in range(n):
+                    if not math.isfinite(fn[k]):
+                        bad = True
+                if bad or not math.isfinite(lin):
+                    # a solve that is not finite is no jump to step across: shorter steps
                     lin = 1e10
+                    bad = True
+                    cnt[C_WHY] = WHY_SOLVE_NAN
             change = 0
             jump = False
-            if err <= 1.0:
+            if err <= 1.0 and not bad:
                 change = _contact_changed(rec, rec2, npts, saved)
                 # a model error that does not shrink with the step is a jump of the forces
                 # (the geometry table's nearest-node cells, a point appearing)
@@ -688,9 +740,17 @@ def imex(t0, t_end, h0, h_max, rtol, atol, ftol, x, S, dt_out, T, X, R, rec, rec
                 h_last = h
             # a step across a jump of the forces is accepted once it is short (H_JUMP): the
             # creep damping forgets the jump's timing error within milliseconds
-            accept = err <= 1.0 and (lin <= 1.0 or (jump and h <= H_JUMP)
-                                     or (fresh and h <= H_FLOOR))
+            accept = err <= 1.0 and not bad and (lin <= 1.0 or (jump and h <= H_JUMP)
+                                                 or (fresh and h <= H_FLOOR))
             worst = max(err, lin)
+            if cnt.shape[0] >= N_CNT + TRACE * TR_SIZE:
+                o = N_CNT + TR_SIZE * (int(cnt[C_ACC] + cnt[C_REJ]) % TRACE)
+                cnt[o] = t
+                cnt[o + 1] = h
+                cnt[o + 2] = err
+                cnt[o + 3] = lin
+                cnt[o + 4] = 1.0 if jump else 0.0
+                cnt[o + 5] = 1.0 if accept else 0.0
             if accept:
                 if lin <= 1.0:
                     _secant(S)
@@ -717,17 +777,28 @@ def imex(t0, t_end, h0, h_max, rtol, atol, ftol, x, S, dt_out, T, X, R, rec, rec
                     cnt[C_SOLVES] += local_model(t, x, S, ft, rec2)
                     cnt[C_MODELS] += 1
                     fresh = True
-                h *= min(3.0, max(0.2, 0.8 * max(err, min(lin, 1.0)) ** -RW_EXP)) \
+                g = min(3.0, max(0.2, 0.8 * max(err, min(lin, 1.0)) ** -RW_EXP)) \
                     if worst > 0.0 else 3.0
+                # the model error alone shrinks an accepted step no further than H_LIN: a
+                # model error that does not fall with the step (a solve not reproducible to
+                # contact_tol, seen with the exact solver) would take h to 0 step by step
+                if g < 1.0 and lin > err:
+                    h = max(h * g, min(h, H_LIN))
+                else:
+                    h *= g
                 break
             cnt[C_REJ] += 1
             if err > 1.0:
                 cnt[C_ERRREJ] += 1
+                if err < 1e10:
+                    cnt[C_WHY] = WHY_ERROR
+            elif not bad:
+                cnt[C_WHY] = WHY_MODEL
             if jump:
                 h = min(0.5 * h, H_JUMP)
             else:
                 h *= max(0.2, 0.8 * worst ** -RW_EXP)
-            if lin > 1.0 and not jump:
+            if lin > 1.0 and not jump and not bad:
                 cnt[C_LINREJ] += 1
                 # the model at (t, x) is refreshed (its solve is still in u0, o0)
                 if not fresh:

@@ -35,12 +35,16 @@ def _default_wheelset():
 
 def contact_arrays(model, warm_start=True):
     """(D, W) of the compiled contact (the FMU's data and workspace layout), material set;
-    with warm_start and a grid model, W holds exact-solver warm-start stores per point."""
+    with warm_start and a grid model, W holds exact-solver warm-start stores and frozen-grid
+    records per point."""
     from ..contact.layout import data, workspace
     ws = model.wheelset if model.wheelset is not None else _default_wheelset()
     D = data(ws)
     nw = len(model.assembly.wheelsets)
-    W = workspace(warm_slots=nw * 2 * wk.MAX_POINTS if warm_start and _grid_model(model) else 0)
+    # a grid model's points get warm-start stores and frozen-grid records (the imex local
+    # models' differences: wrdyn.contact.point_kernels, "Frozen grids")
+    slots = nw * 2 * wk.MAX_POINTS if warm_start and _grid_model(model) else 0
+    W = workspace(warm_slots=slots, freeze_slots=slots)
     E, nu = model.E, model.nu
     W[8][0] = E / (2.0 * (1.0 - nu * nu))
     W[8][1] = E / (2.0 * (1.0 + nu))
@@ -120,12 +124,30 @@ def model_codes(model, thr, lean=True):
     return np.array(codes, dtype=np.int8 if lean else np.int64)
 
 
+_WHY = {it.WHY_ERROR: "the stages' error estimate", it.WHY_STAGES_NAN: "the stages were not finite",
+        it.WHY_SOLVE_NAN: "the contact solve at the step's end was not finite",
+        it.WHY_MODEL: "the local contact model's error", it.WHY_SINGULAR: "a singular stage matrix"}
+
+
+def _trace(cnt, last=6):
+    """The imex integrator's last attempted steps (integrators.TRACE), oldest first."""
+    n = int(cnt[it.C_ACC] + cnt[it.C_REJ])
+    rows = []
+    for a in range(max(0, n - last), n):
+        o = it.N_CNT + it.TR_SIZE * (a % it.TRACE)
+        t, h, e, lin, j, acc = cnt[o:o + it.TR_SIZE]
+        rows.append(f"({t:.6g}, {h:.3g}, {e:.3g}, {lin:.3g}, {int(j)}, {int(acc)})")
+    return " ".join(rows)
+
+
 def local_models(nw):
     """The equations' lm: (mode[1], u0, o0, B, ucur, ocur, du) of the wheelsets' local
-    contact models (equations' U_* inputs, O_* outputs; the imex integrator's)."""
+    contact models (equations' U_* inputs, O_* outputs; the imex integrator's). du's first
+    N_U columns are the inputs' steps of LM_PERTURBED, its last N_O the outputs of the
+    recorded base solve of a frozen-grid local model (integrators.local_model)."""
     return (np.zeros(1, dtype=np.int64), np.zeros((nw, eq.N_U)), np.zeros((nw, eq.N_O)),
             np.zeros((nw, eq.N_O, eq.N_U)), np.zeros((nw, eq.N_U)), np.zeros((nw, eq.N_O)),
-            np.zeros((nw, eq.N_U)))
+            np.zeros((nw, eq.N_U + eq.N_O)))
 
 
 def system(model, speed, t_end, track, warm_start=True, table=None):
@@ -285,7 +307,7 @@ def simulate(model, speed=30.0, t_end=5.0, initial=None, track=None, dt=None, me
     mu = float(max([w[W_MU] for w in model.assembly.wheelsets] + [0.0])) or 0.3
     nadal = nadal_limit(mu)
     J, Wm, piv = np.zeros((n, n)), np.zeros((n, n)), np.zeros(n, dtype=np.int64)
-    cnt = np.zeros(it.N_CNT)
+    cnt = np.zeros(it.N_CNT + it.TRACE * it.TR_SIZE)
     extra = dict(h_max=dt_max, ftol=ftol, cnt=cnt)
     chunks = 1 if not progress else max(1, min(100, int(t_end / max(dt, 1e-3) / 50)))
     edges = np.linspace(0.0, t_end, chunks + 1)
@@ -355,9 +377,15 @@ def simulate(model, speed=30.0, t_end=5.0, initial=None, track=None, dt=None, me
                          f"damping is about {creep_rate(model, float(np.min(vt[1]))):.0f} 1/s, "
                          f"dt = {dt:g} s; use method='ros2' or 'auto', or a smaller dt)")
     if outcome == it.ST_STEP:
+        more = "" if method != "imex" else (
+            f"; imex: {int(cnt[it.C_ACC])} steps, {int(cnt[it.C_REJ])} rejected "
+            f"({int(cnt[it.C_ERRREJ])} by the stages' error, {int(cnt[it.C_LINREJ])} by the "
+            f"local model's), {int(cnt[it.C_MODELS])} local models; the last rejection: "
+            f"{_WHY.get(int(cnt[it.C_WHY]), 'none')}; the last attempts (t, h [s], stage error, "
+            f"model error, jump, accepted): {_trace(cnt)}")
         raise WrdynError(f"the {method} integrator could not continue at t = {T[max(nrec - 1, 0)]:.4g} s "
-                         f"(step size underflow or max_steps {max_steps}); try method='ros2' or a "
-                         f"smaller dt")
+                         f"(step size underflow or max_steps {max_steps}{more}); try "
+                         f"method='ros2' or a smaller dt")
     names = [f"{model.wheelset_prefix(int(v) // 2)}{'left' if int(v) % 2 == 0 else 'right'}"
              for v in ev[1::2]]
     events = {key: (None if ev[2 * k] < 0 else (float(ev[2 * k]), names[k]))
