@@ -135,9 +135,9 @@ def test_grid_models_on_the_wheelset_against_rk4_at_a_millisecond(uic_wheelset, 
     """KP, the exact solver and the switch (auto) on the S1002/UIC60 wheelset (geometry table,
     ERRI-low track, 30 m/s from a 2 mm offset, 0.2 s): lateral and yaw within 1 % of the
     largest displacement of RK4 at 1 ms with every stage solved, the largest Y/Q within 2 %,
-    with fewer than half RK4 at 1 ms's contact solves (4005 per wheel per second). Measured:
-    KP 0.10 / 0.28 / 0.61 %, exact 0.07 / 0.17 / 1.46 %, auto 0.06 / 0.22 / 1.14 %, at 1005,
-    1005 and 1230 solves per wheel per second."""
+    with fewer than half RK4 at 1 ms's contact solves (4005 per wheel per second). Measured
+    (local models on frozen grids): KP 0.11 / 0.34 / 0.38 %, exact 0.09 / 0.18 / 1.35 %, auto
+    0.08 / 0.13 / 0.29 %, at 1230, 1060 and 1220 solves per wheel per second."""
     m = dyn.WheelsetModel(wheelset=uic_wheelset, mass=M, yaw_inertia=I, ky=KY, kyaw=5e6,
                           axle_load=160e3, contact=contact, mu=0.3, fastsim_cells=20)
     irr = dyn.Irregularity.generate("erri-low", length=110.0, seed=1)
