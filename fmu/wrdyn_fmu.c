@@ -51,8 +51,7 @@ typedef struct {
     double *mem;
     State *states;        /* every state from fmi2GetFMUstate / fmi2DeSerializeFMUstate */
     double rec[N_IN + N_PAR];   /* the inputs and parameters of the block's freeze records: */
-    int has_rec;                /* records valid: the last kernel call recorded them, none ran
-                                   since (a step moves the warm-start stores; not a state's part) */
+    int has_rec;                /* the last kernel call in record mode (not a state's part) */
 } Instance;
 
 /* the serialized state: "WRDYNSTA" | uint32 version | uint32 bytes of Data | uint64 GUID hash
@@ -84,8 +83,8 @@ static fmi2Status compute(Instance *c) {
     if (!c->v.dirty)
         return c->v.status == ST_BAD_INPUT ? FAIL(c, "bad input (see above)")
              : c->v.status == ST_GRID_TOO_LARGE ? FAIL(c, "grid too large (see above)") : fmi2OK;
-    st = wrdyn_step(c->v.inp, c->v.par, c->v.out, c->mem);   /* FZ_OFF: warm-started */
-    c->has_rec = 0;             /* the warm-start stores moved on: the records are stale */
+    st = wrdyn_step(c->v.inp, c->v.par, c->v.out, c->mem);
+    note_record(c);
     c->v.dirty = 0;
     c->v.status = st >= 0 && st <= 6 ? (int)st : ST_BAD_INPUT;
     if (c->v.status == ST_GRID_TOO_LARGE)
@@ -505,8 +504,7 @@ fmi2Status fmi2GetDirectionalDerivative(fmi2Component c, const fmi2ValueReferenc
     eps = 1.0 / scale;                    /* >= min FD_STEP / nKnown: never 0 */
     if (!s->has_rec || memcmp(s->rec, s->v.inp, sizeof s->v.inp) != 0
             || memcmp(s->rec + N_IN, s->v.par, sizeof s->v.par) != 0) {
-        s->mem[MEM_FREEZE] = FZ_RECORD;   /* a cold solve that records; outputs unchanged */
-        wrdyn_step(s->v.inp, s->v.par, xp, s->mem);
+        wrdyn_step(s->v.inp, s->v.par, xp, s->mem);       /* records; outputs unchanged */
         note_record(s);
     }
     memcpy(base, s->v.inp, sizeof base);
@@ -515,7 +513,7 @@ fmi2Status fmi2GetDirectionalDerivative(fmi2Component c, const fmi2ValueReferenc
     s1 = wrdyn_step(s->v.inp, s->v.par, xp, s->mem);
     for (k = 0; k < N_IN; k++) s->v.inp[k] = base[k] - eps * dir[k];
     s2 = wrdyn_step(s->v.inp, s->v.par, xm, s->mem);
-    s->mem[MEM_FREEZE] = FZ_OFF;
+    s->mem[MEM_FREEZE] = FZ_RECORD;
     memcpy(s->v.inp, base, sizeof base);
     if (s1 == 3 || s2 == 3)
         return FAIL(s, "directional derivative: the perturbed inputs (eps = %g) leave the "

@@ -194,13 +194,7 @@ def evaluate(inputs=None, parameters=None, jacobian=False, fmu=None, jacobian_st
         fz_at = _freeze_at(specs, template)
     mem = block.copy()
     out = np.zeros(V.N_OUT)
-    if jacobian:        # the base evaluation records its grids for the frozen differences
-        from .layout import FZ_OFF, FZ_RECORD
-        mem[fz_at] = FZ_RECORD
-        st = step(inp, par, out, mem)
-        mem[fz_at] = FZ_OFF
-    else:
-        st = step(inp, par, out, mem)
+    st = step(inp, par, out, mem)
     res = {name: float(out[i]) for i, (name, _, _) in enumerate(V.OUTPUTS)}
     n = len(V.OUTPUTS)
     for j, (name, _) in enumerate(V.INTEGER_OUTPUTS):
@@ -217,7 +211,7 @@ def _jacobian(step, inp, par, mem, names_in, fz_at, factor=1.0):
     perturbed evaluations run on the grids, switch choices and load paths the base
     evaluation recorded (freeze mode at mem[fz_at]: wrdyn.contact.point_kernels, "Frozen
     grids")."""
-    from .layout import FZ_FROZEN, FZ_OFF
+    from .layout import FZ_FROZEN, FZ_RECORD
     jac = {name: {} for name, _, _ in V.OUTPUTS}
     out_p, out_m = np.zeros(V.N_OUT), np.zeros(V.N_OUT)
     mem[fz_at] = FZ_FROZEN
@@ -237,5 +231,5 @@ def _jacobian(step, inp, par, mem, names_in, fz_at, factor=1.0):
             for i, (out_name, _, _) in enumerate(V.OUTPUTS):
                 jac[out_name][name] = float((out_p[i] - out_m[i]) / (2.0 * h))
     finally:
-        mem[fz_at] = FZ_OFF
+        mem[fz_at] = FZ_RECORD
     return jac

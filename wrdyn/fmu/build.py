@@ -182,7 +182,7 @@ def _c_array(name, ctype, values):
 
 def config_header(guid, nmem, freeze_at):
     """wrdyn_config.h; freeze_at: the freeze mode's offset in the block (layout.freeze_offset)."""
-    from ..contact.point_kernels import FZ_FROZEN, FZ_OFF, FZ_RECORD
+    from ..contact.point_kernels import FZ_FROZEN, FZ_RECORD
     inp, par = _defaults()
     names = ", ".join(f'"{n}"' for n, *_ in V.INPUTS)
     par_names = ", ".join(f'"{n}"' for n, *_ in V.REAL_PARAMETERS + V.INTEGER_PARAMETERS)
@@ -194,8 +194,7 @@ def config_header(guid, nmem, freeze_at):
         f"#define N_RPAR {len(V.REAL_PARAMETERS)}", f"#define N_OUT {V.N_OUT}",
         f"#define N_ROUT {len(V.OUTPUTS)}", f"#define NMEM {nmem}",
         f"#define MEM_FREEZE {int(freeze_at)}",
-        f"#define FZ_OFF {FZ_OFF!r}", f"#define FZ_RECORD {FZ_RECORD!r}",
-        f"#define FZ_FROZEN {FZ_FROZEN!r}",
+        f"#define FZ_RECORD {FZ_RECORD!r}", f"#define FZ_FROZEN {FZ_FROZEN!r}",
         f'#define WRDYN_GUID "{guid}"',
         f"#define IN_LOAD_LEFT {idx['load.left']}", f"#define IN_LOAD_RIGHT {idx['load.right']}",
         f"#define PAR_DX {[n for n, *_ in V.REAL_PARAMETERS].index('dx')}",

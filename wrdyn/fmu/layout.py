@@ -14,7 +14,7 @@ import numpy as np
 from numba import njit
 
 from ..contact.layout import FMU_GRID_MAX, data, table_data, workspace  # noqa: F401 (re-exported)
-from ..contact.point_kernels import FZ_FROZEN, FZ_OFF, FZ_RECORD  # noqa: F401 (re-exported)
+from ..contact.point_kernels import FZ_FROZEN, FZ_RECORD  # noqa: F401 (re-exported)
 from ..contact.wheel_kernels import MAX_POINTS
 from ..kernels.block import expr, image, leaf_lines  # noqa: F401 (re-exported)
 from .kernel import fmu_step
@@ -25,19 +25,18 @@ W_POINT, WS_SLOTS, FZ_MODE_AT = 12, 15, 3
 
 def fmu_workspace():
     """W of the FMU: :func:`workspace` with a warm-start store and a freeze record per contact
-    point (2 x MAX_POINTS), freeze mode FZ_OFF: the steps solve warm-started. A directional
-    derivative first runs a recording evaluation (FZ_RECORD: cold, it records its grids), and
-    its perturbed evaluations run frozen on them (:func:`freeze_offset`;
-    wrdyn.contact.point_kernels, "Frozen grids"). Recording every step solved the exact
-    solver cold each step: the FMU's exact and auto steps took 2-3x as long."""
-    return workspace(warm_slots=2 * MAX_POINTS, freeze_slots=2 * MAX_POINTS)
+    point (2 x MAX_POINTS), freeze mode FZ_RECORD: every evaluation records its grids, and
+    the directional derivatives' perturbed evaluations run frozen on them
+    (:func:`freeze_offset`; wrdyn.contact.point_kernels, "Frozen grids")."""
+    W = workspace(warm_slots=2 * MAX_POINTS, freeze_slots=2 * MAX_POINTS)
+    W[W_POINT][WS_SLOTS][FZ_MODE_AT] = FZ_RECORD
+    return W
 
 
 def freeze_offset(specs, template):
     """Offset (in doubles) of the freeze mode in the memory block of layout (specs,
-    template) of (D, W, T): the C wrapper and :func:`wrdyn.fmu.evaluate` set it to FZ_RECORD
-    for a directional derivative's base evaluation, FZ_FROZEN around its perturbed ones, and
-    back to FZ_OFF."""
+    template) of (D, W, T): the C wrapper and :func:`wrdyn.fmu.evaluate` set it to FZ_FROZEN
+    around the perturbed evaluations of a directional derivative, and back to FZ_RECORD."""
     leaf = template[1][W_POINT][WS_SLOTS]
     if tuple(specs[leaf][2]) != (5,) or specs[leaf][1] != "float64":
         from ..errors import WrdynError
