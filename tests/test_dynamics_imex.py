@@ -151,3 +151,44 @@ def test_grid_models_on_the_wheelset_against_rk4_at_a_millisecond(uic_wheelset, 
     for k in yq:
         assert abs(r[k].max() - ref[k].max()) <= 0.02 * big, k
     assert r.info["solves_per_wheel_s"] < ref.info["solves_per_wheel_s"] / 2
+
+
+def test_rosenbrock_tableau_meets_the_order_conditions():
+    """The imex stages' coefficients against the Rosenbrock order conditions (Hairer and
+    Wanner, Solving ODEs II, IV.7, Table 7.1, with beta = alpha + gamma): b up to order 4
+    (8 conditions), the embedded b up to order 3 (4), and the order-4 solution's stability
+    function at infinity: R(inf) = 0 for the method's exact gamma (0.5728160625); Hairer and
+    Wanner's rounded gamma 0.57282 leaves 1.5e-5 (measured), L-stable in practice."""
+    from wrdyn.dynamics import integrators as it
+    g = it.RW_GAMMA
+    A = np.zeros((4, 4))
+    G = np.zeros((4, 4))
+    for i in range(4):
+        for j in range(min(i, 3)):
+            A[i, j] = it.RW_A[i][j]
+            G[i, j] = it.RW_G[i][j]
+    Bt = A + G                                  # beta_ij below the diagonal
+    a = A.sum(axis=1)
+    bp = Bt.sum(axis=1)
+    np.testing.assert_allclose(a, it.RW_C, atol=1e-12)
+
+    def conditions(b):
+        return np.array([
+            b.sum() - 1.0,
+            b @ bp - (0.5 - g),
+            b @ a ** 2 - 1.0 / 3.0,
+            b @ Bt @ bp - (1.0 / 6.0 - g + g * g),
+            b @ a ** 3 - 0.25,
+            b @ (a * (A @ bp)) - (1.0 / 8.0 - g / 3.0),
+            b @ Bt @ a ** 2 - (1.0 / 12.0 - g / 3.0),
+            b @ Bt @ Bt @ bp - (1.0 / 24.0 - g / 2.0 + 1.5 * g * g - g ** 3),
+        ])
+
+    np.testing.assert_allclose(conditions(np.array(it.RW_B)), 0.0, atol=1e-12)
+    np.testing.assert_allclose(conditions(np.array(it.RW_E))[:4], 0.0, atol=1e-12)
+    # order 4 is not order 3's: the embedded solution misses an order-4 condition
+    assert np.max(np.abs(conditions(np.array(it.RW_E))[4:])) > 1e-3
+    # R(z) = 1 + z b^T (I - z (alpha + gamma + gamma I))^-1 1, at z -> infinity
+    Gfull = Bt + g * np.eye(4)
+    r_inf = 1.0 - np.array(it.RW_B) @ np.linalg.solve(Gfull, np.ones(4))
+    assert abs(r_inf) < 1e-4

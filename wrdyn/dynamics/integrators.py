@@ -210,6 +210,16 @@ def dopri5(t0, t_end, h0, h_max, rtol, atol, x, S, dt_out, T, X, R, rec, rec2, w
 
 
 @kernel
+def _stage_lu(Wm, J, gh, piv, n):
+    """Wm = I - gh J (gh = gamma h), LU-factored in place (:func:`_lu`); False when singular."""
+    for r in range(n):
+        for c in range(n):
+            Wm[r, c] = -gh * J[r, c]
+        Wm[r, r] += 1.0
+    return _lu(Wm, piv, n)
+
+
+@kernel
 def _lu(A, piv, n):
     """In-place LU with partial pivoting of A[:n, :n]; False when singular."""
     for c in range(n):
@@ -303,15 +313,9 @@ def ros2(t0, t_end, h0, h_max, rtol, atol, x, S, dt_out, T, X, R, rec, rec2, wk,
             jacobian(t, x, S, f0, J, xt, ft, rec2)
             njac += 1
             since = 0
-        lin_last = -1.0
-        h_last = h
         while True:
             h = min(h, t_end - t, h_max)
-            for r in range(n):
-                for c in range(n):
-                    Wm[r, c] = -GAMMA * h * J[r, c]
-                Wm[r, r] += 1.0
-            if not _lu(Wm, piv, n):
+            if not _stage_lu(Wm, J, GAMMA * h, piv, n):
                 return nrec, ST_STEP, acc, rej, njac
             for k in range(n):
                 k1[k] = f0[k]
@@ -353,8 +357,8 @@ def ros2(t0, t_end, h0, h_max, rtol, atol, x, S, dt_out, T, X, R, rec, rec2, wk,
 # The stages: Hairer and Wanner's L-stable 4-stage Rosenbrock method of order 4 with an
 # embedded order-3 solution (Solving ODEs II, 1996, IV.7, Table 7.2, gamma = 0.57282, e4 =
 # -1.093502252409163), its coefficients generated from their design equations (7.15-7.22;
-# benchmarks/rosenbrock_tableau.py checks them). alpha (RW_A), gamma (RW_G below the diagonal,
-# RW_GAMMA on it), b, embedded b (RW_E). Why this one: on Wickens' wheelset near its critical
+# tests/test_dynamics_imex.py checks their order conditions). alpha (RW_A), gamma (RW_G below
+# the diagonal, RW_GAMMA on it), b, embedded b (RW_E). Why this one: on Wickens' wheelset near its critical
 # speed (hunting at 62 rad/s) a 5 ms step damps the oscillation by 0.005 1/s (0.4 % of the
 # growth rate there); ROS2 and the order-3 L-stable methods (ROS34PW2, RODAS3) damp 0.04-0.15
 # 1/s, which is 3-10 % of it. Its fourth stage is evaluated where its third is (alpha's rows
@@ -649,11 +653,7 @@ def imex(t0, t_end, h0, h_max, rtol, atol, ftol, x, S, dt_out, T, X, R, rec, rec
         h_last = h
         while True:
             h = min(h, t_end - t, h_max)
-            for r in range(n):
-                for c in range(n):
-                    Wm[r, c] = -RW_GAMMA * h * J[r, c]
-                Wm[r, r] += 1.0
-            if not _lu(Wm, piv, n):
+            if not _stage_lu(Wm, J, RW_GAMMA * h, piv, n):
                 cnt[C_WHY] = WHY_SINGULAR
                 return nrec, ST_STEP
             # the Rosenbrock stages on the local model: stage 1 the solve at (t, x), the others

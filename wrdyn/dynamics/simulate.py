@@ -400,7 +400,9 @@ def simulate(model, speed=30.0, t_end=5.0, initial=None, track=None, dt=None, me
                 solves_per_wheel_s=float(solves / span) if span > 0 else float("nan"),
                 contact_models=int(cnt[it.C_MODELS]) if method == "imex" else None,
                 model_rejections=int(cnt[it.C_LINREJ]) if method == "imex" else None,
-                stage_rejections=int(cnt[it.C_ERRREJ]) if method == "imex" else None, wall_time=wall, compile_s=compile_s, realtime_factor=(T[nrec - 1] - T[0]) / wall
-                if nrec > 1 and wall > 0 else float("nan"), nadal_limit=nadal,
+                stage_rejections=int(cnt[it.C_ERRREJ]) if method == "imex" else None,
+                wall_time=wall, compile_s=compile_s,
+                realtime_factor=(T[nrec - 1] - T[0]) / wall if nrec > 1 and wall > 0
+                else float("nan"), nadal_limit=nadal,
                 stopped_on_event=outcome == it.ST_EVENT, buffer_full=outcome == it.ST_FULL)
     return Result(model, T[:nrec].copy(), X[:nrec].copy(), R[:nrec].copy(), events, info)
