@@ -1,17 +1,20 @@
-"""The switch's two targets, measured in one run (the fast-tier issue): per wheel,
+"""The switch's targets (issue 23), measured in one run: per wheel, against the
+grid-converged exact reference (wrdyn.contact.convergence.converged_exact: Richardson over
+0.2 / 0.3 mm squares, or 96 / 64 fitted cells for a narrow flange patch),
 
-* accuracy: auto within 2 % of mu Q of the exact solver (refined 1.75 times, the bank's
-  reference) on >= 95 % of wheels;
-* cost: auto's kernel time <= 2 % of the exact solver's (about 100 us per wheel),
+* exact tier: within 1 % of mu Q on 99 % of wheels at a median <= 0.5 ms per wheel;
+* auto: >= 95 % of wheels within 2 % of mu Q on all four distributions, at <= 0.05 of the
+  28-cell exact solver's time (CONTACT's discretisation on the estimated box, "exact" below),
 
 on the tangent-track distribution (dy -4..4 mm, yaw -3..3 mrad, kinematic creepages at
 30 m/s, 80 kN, mu 0.3) on S1002/UIC60 and S1002CN/CN60, and on the curve distribution
 (dy 4..10 mm, yaw 2..8 mrad, flange contact). The wheel's force is the sum of its points'
 track-axis forces (lateral, longitudinal); its error is |dF| / (mu Q). Times: the njit
 kernel (wrdyn.contact.point_kernels.solve_point) per point, summed per wheel, median of
-repeats after a warm-up (what the integrator and the FMU pay; no Python overhead). Also
-printed: the tiers alone (Hertz and KP with FaStrip, plain or bank-corrected) and the switch
-before this recalibration (FASTSIM tiers, its old thresholds) for comparison.
+repeats after a warm-up (what the integrator and the FMU pay; no Python overhead); the
+exact solver's influence setup is rebuilt before each timed call (in time steps and sweeps
+the grid's spacing changes every call). Also printed: the tiers alone, the exact tier auto
+uses now ("exact-fitted-2nd-16") and the switch before the earlier recalibration.
 
     python benchmarks/bench_switch_targets.py [--quick]
 """
@@ -23,9 +26,10 @@ import numpy as np
 from tqdm import tqdm
 
 import wrdyn.contact.point as cp
-from wrdyn.bench.cases import refined_exact, wheelset
+from wrdyn.bench.cases import wheelset
 from wrdyn.bench.scenarios import DISTRIBUTIONS, PAIRS, POINT
 from wrdyn.contact import point_kernels as pk
+from wrdyn.contact.convergence import converged_exact
 from wrdyn.contact.wheel import normal_forces
 from wrdyn.material import Material
 
@@ -41,6 +45,8 @@ STRATEGIES = {   # name: (model code, gap kind, thr builder, resn)
     "kp-carter-strips-table-24": lambda: (2, 1, cp.switch_settings(None, "carter-strips-table", None, 2),
                                     cp.resolution(2, 24)),
     "exact": lambda: (3, 2, cp.switch_settings(None, None, None, 3), cp.resolution(3)),
+    "exact-fitted-2nd-16": lambda: (3, 2, cp.switch_settings(None, None, None, 3),
+                                    cp.resolution(3, 16, "fitted", "second-order")),
 }
 
 
@@ -58,6 +64,7 @@ def kernel_time(p, f, cr, mu, mat, code, kind, thr, resn, repeat_s):
     times = []
     t_end = time.perf_counter() + repeat_s
     while True:
+        ws[8][0][:] = -1.0          # the exact solver's influence setup: rebuilt (module doc)
         t0 = time.perf_counter()
         pk.solve_point(*args)
         times.append(time.perf_counter() - t0)
@@ -99,14 +106,12 @@ def run(quick=False):
             mu = POINT["mu"]
             ref = np.zeros(2)
             for p, f in pts:
-                _, r = refined_exact(p, normal_force=f, creepage=p.creepage, mu=mu, material=mat)
-                ref += r.track_force[:2]
+                ref += converged_exact(p, f, p.creepage, mu, mat).track_force[:2]
             for k, (code, kind, thr, resn) in built.items():
                 F = np.zeros(2)
                 t = 0.0
                 for p, f in pts:
-                    fk, tk = kernel_time(p, f, p.creepage, mu, mat, code, kind, thr, resn,
-                                         0.002 if code != 3 else 0.0)
+                    fk, tk = kernel_time(p, f, p.creepage, mu, mat, code, kind, thr, resn, 0.005)
                     F += fk
                     t += tk
                 err[k].append(100 * np.hypot(*(F - ref)) / (mu * POINT["load"]))
@@ -115,7 +120,8 @@ def run(quick=False):
         for k in STRATEGIES:
             e = np.array(err[k])
             rows.append((f"{dist}-{pair}", k, len(e), float(np.median(e)), float(np.percentile(e, 95)),
-                         float(np.mean(e < 2.0)), float(np.median(cost[k]) * 1e6),
+                         float(np.mean(e < 2.0)), float(np.mean(e <= 1.0)),
+                         float(np.median(cost[k]) * 1e6),
                          float(np.mean(cost[k]) / ex)))
     return rows
 
@@ -126,10 +132,12 @@ def main():
     a = ap.parse_args()
     rows = run(a.quick)
     print(f"{'distribution':26s} {'strategy':28s} {'wheels':>6s} {'p50 %':>6s} {'p95 %':>6s} "
-          f"{'<=2 %':>6s} {'us/wheel':>9s} {'vs exact':>8s}")
+          f"{'<=2 %':>6s} {'<=1 %':>6s} {'us/wheel':>9s} {'vs exact':>8s}")
     for r in rows:
-        print(f"{r[0]:26s} {r[1]:28s} {r[2]:6d} {r[3]:6.2f} {r[4]:6.2f} {r[5]:6.3f} {r[6]:9.0f} {r[7]:8.4f}")
-    print("targets: auto <= 2 % on >= 0.95 of wheels, auto's time <= 0.02 of the exact solver's")
+        print(f"{r[0]:26s} {r[1]:28s} {r[2]:6d} {r[3]:6.2f} {r[4]:6.2f} {r[5]:6.3f} {r[6]:6.3f} "
+              f"{r[7]:9.0f} {r[8]:8.4f}")
+    print("targets: exact tier <= 1 % on >= 0.99 of wheels at <= 500 us per wheel; auto <= 2 % "
+          "on >= 0.95 of wheels at <= 0.05 of the 28-cell exact solver's time")
     return 0
 
 

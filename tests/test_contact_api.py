@@ -243,7 +243,11 @@ def test_switch_without_kp_tier_blends_hertz_and_exact(seed):
     p = cg.main("right")
     ne = wrdyn.solve_contact(p, normal_force=Q, mu=MU, model="auto").nonellipticity
     hz = wrdyn.solve_contact(p, normal_force=Q, mu=MU, model="hertz-fastsim", tangential="fastrip")
-    ex = wrdyn.solve_contact(p, normal_force=Q, mu=MU, model="exact")
+    from wrdyn.contact.point import thresholds as rec
+    tier = rec()[1]["resolution"]        # auto's exact tier (issue 23)
+    ex = wrdyn.solve_contact(p, normal_force=Q, mu=MU, model="exact", cells=tier["exact"],
+                             exact_grid=tier["exact_grid"],
+                             exact_discretisation=tier["exact_discretisation"])
     fx, models = [], set()
     for t in np.linspace(ne - 0.02, ne + 0.02, 9):
         r = wrdyn.solve_contact(p, normal_force=Q, mu=MU, model="auto",

@@ -23,7 +23,8 @@ MIN_BAND = 10
 SCENARIOS = ("s1002-uic60", "s1002cn-cn60")
 TIERS = {"hertz": "hertz-carter-strips-table", "kp": "kp-carter-strips-table-24", "exact": "exact"}
 TANGENTIAL = {"hertz": "carter-strips-table", "kp": "carter-strips-table"}
-RESOLUTION = {"kp": 24, "exact": 28}
+RESOLUTION = {"kp": 24, "exact": 16, "exact_grid": "fitted",   # the exact tier: issue 23,
+              "exact_discretisation": "second-order"}          # benchmarks/exact_grids.py
 
 
 def rows(scenarios, stored):

@@ -1,12 +1,15 @@
 """A grid-converged exact reference for a wheel-rail point, and every model compared with it.
 
 The exact solver's steady rolling is first order in the grid spacing (its slip is an upstream
-difference), so two fine fixed grids h1 < h2 extrapolate (Richardson) to the grid limit
-F* = F(h1) + (F(h1) - F(h2)) h1 / (h2 - h1); with h1 = 0.2 mm, h2 = 0.3 mm, F* = 3 F(0.2) -
-2 F(0.3). That is the reference the fast-tier issue (23) asks for ("a Richardson extrapolation
-over two fine fixed grids, for example dx = 0.2 and 0.3 mm"; not a 1.75x refinement, whose
-first-order grid shares much of the coarse grid's bias). Errors are in % of mu N of the wheel:
-|(dFx, dFy)| of the track-axis forces / (mu Q), as ``wrdyn bench switch`` measures them.
+difference), so two fine grids h1 < h2 on the same box extrapolate (Richardson) to the grid
+limit F* = F(h1) + (F(h1) - F(h2)) h1 / (h2 - h1). That is the reference the fast-tier issue
+(23) asks for ("a Richardson extrapolation over two fine fixed grids, for example dx = 0.2
+and 0.3 mm"; not a 1.75x refinement, whose first-order grid shares much of the coarse grid's
+bias). The default is the issue's 0.2 and 0.3 mm squares; a flange patch 40 mm long and 2 mm wide, which they do not resolve (10 cells across;
+200 along, beyond GRID_MAX), gets 96 and 64 cells per side instead (REFERENCE_CELLS; h2 / h1
+= 1.5 as for 0.3 / 0.2 mm). On tangent S1002/UIC60 points the two references agree within
+0.2 % of mu Q (measured on three points: 0.01-0.19 %). Errors are in % of mu N of the wheel: |(dFx, dFy)| of the
+track-axis forces / (mu Q), as ``wrdyn bench switch`` measures them.
 """
 import time
 from dataclasses import dataclass, field
@@ -16,7 +19,9 @@ import numpy as np
 from .point import MODELS, STEEL, solve_contact
 from .wheel import normal_forces
 
-REFERENCE_DX = (2e-4, 3e-4)     # [m], the fine fixed grids of the reference
+REFERENCE_DX = (2e-4, 3e-4)     # [m], fixed square grids of the reference (the issue's)
+REFERENCE_CELLS = (96, 64)      # cells per side of the fitted grids for narrow or long patches
+MIN_ACROSS = 24                 # cells across the 0.3 mm grid below which REFERENCE_CELLS is used
 
 
 @dataclass
@@ -39,16 +44,41 @@ class Reference:
 
 
 def converged_exact(point, normal_force, creepage=None, mu=0.3, material=STEEL,
-                    gap="asymmetric", dx=REFERENCE_DX):
-    """The Richardson-extrapolated exact solution of a geometry contact point on two fixed
-    square grids dx = (h1, h2) [m] (default 0.2 and 0.3 mm); arguments as
+                    gap="asymmetric", dx=None, cells=None):
+    """The Richardson-extrapolated exact solution of a geometry contact point (CONTACT's
+    first-order discretisation on two grids over the same box). dx = (h1, h2) [m]: fixed
+    square grids over the estimated patch box (over the fitted one when that needs more than
+    GRID_MAX cells); cells = (n1, n2), n1 > n2: that many cells per side over the box fitted
+    to the contact set (a normal pre-pass finds it); neither (default): the squares of
+    REFERENCE_DX (0.2, 0.3 mm), or REFERENCE_CELLS (96, 64) for a patch that the 0.3 mm grid
+    spans with fewer than MIN_ACROSS cells either way (a flange patch 2 mm wide). Other arguments as
     :func:`solve_contact`. Returns a :class:`Reference`."""
-    h1, h2 = (float(v) for v in dx)
+    from ..errors import WrdynError
     t0 = time.perf_counter()
     kw = dict(normal_force=normal_force, creepage=creepage, mu=mu, material=material,
-              model="exact", gap=gap)
-    f = solve_contact(point, dx=h1, **kw)
-    c = solve_contact(point, dx=h2, **kw)
+              model="exact", gap=gap, exact_discretisation="first-order")
+    f = c = None
+    if cells is None:
+        h1, h2 = (float(v) for v in (dx or REFERENCE_DX))
+        for grid in ("box", "fitted"):
+            try:
+                c = solve_contact(point, dx=h2, dy=h2, exact_grid=grid, **kw)
+                f = solve_contact(point, dx=h1, dy=h1, exact_grid=grid, **kw)
+                break
+            except WrdynError:      # the estimated box needs more than GRID_MAX cells
+                if grid == "fitted" and dx is not None:
+                    raise
+                c = f = None
+        if c is not None and dx is None and \
+                min(c.info["grid"]["nx"], c.info["grid"]["ny"]) < MIN_ACROSS:
+            c = None
+    if c is None:
+        kw["exact_grid"] = "fitted"
+        n1, n2 = (int(v) for v in (cells or REFERENCE_CELLS))
+        f = solve_contact(point, cells=n1, **kw)
+        c = solve_contact(point, cells=n2, **kw)
+    h1 = float(np.sqrt(f.info["grid"]["dx"] * f.info["grid"]["dy"]))
+    h2 = float(np.sqrt(c.info["grid"]["dx"] * c.info["grid"]["dy"]))
     k = h1 / (h2 - h1)
 
     def ext(a, b):
@@ -77,7 +107,7 @@ class Comparison:
 
 
 def compare_models(cg, side, vertical_load, models=tuple(MODELS), creepage=None, mu=0.3,
-                   material=STEEL, gap="asymmetric", reference_dx=REFERENCE_DX, repeats=3):
+                   material=STEEL, gap="asymmetric", reference_dx=None, repeats=3):
     """Every model on one wheel of ContactGeometry ``cg`` against the grid-converged exact
     reference. The wheel's load is split over its points once (one rigid approach, Hertz
     stiffness: :func:`normal_forces`) and each model solves each point at that normal force,

@@ -44,7 +44,7 @@ def gap_curvatures(gap, dx, dy):
 
 def solve_patch(gap, dx, dy, material, normal_force=None, penetration=None,
                 creepage=(0.0, 0.0, 0.0), mu=0.3, model="kp", epsilon="hertz", nx=20, ny=20,
-                warm_start=None, tangential=None, slope=None):
+                warm_start=None, tangential=None, slope=None, discretisation="first-order"):
     """Solve one contact patch on the gap grid ``gap[i, j]`` [m] at x_i, y_j (centred grid,
     spacings dx, dy [m], x the rolling direction).
 
@@ -58,6 +58,8 @@ def solve_patch(gap, dx, dy, material, normal_force=None, penetration=None,
     tangential: the tangential model of Hertz + FASTSIM and KP (wrdyn.contact.tangential:
     "fastsim" (default), "fastsim-elliptic", "fastsim-slope", "fastsim-l-slip", "fastsim-blend",
     "fastrip", "carter-strips", "carter-strips-table"; one name, or {"hertz": ..., "kp": ...}); slope: (k0, alpha_inf, beta) of "fastsim-slope".
+    discretisation (exact only): the steady-rolling slip's upstream difference, "first-order"
+    (CONTACT's, default) or "second-order" (wrdyn.contact.exact.steady_rolling).
     """
     check_choice("model", model, MODELS)
     check_material(material)
@@ -101,4 +103,7 @@ def solve_patch(gap, dx, dy, material, normal_force=None, penetration=None,
         res.info.update({"A": A, "B": B, "hertz": h})
         return res
     from .exact.solver import exact
-    return exact(g, dx, dy, material, normal_force, penetration, cr, mu, warm_start=warm_start)
+    order = {"first-order": 1, "second-order": 2}[check_choice(
+        "discretisation", discretisation, ("first-order", "second-order"))]
+    return exact(g, dx, dy, material, normal_force, penetration, cr, mu, warm_start=warm_start,
+                 order=order)

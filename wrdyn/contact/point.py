@@ -59,17 +59,30 @@ def default_tangential(model):
     return "fastsim"
 
 
-def resolution(model, cells=None):
-    """resn of the kernels: (KP cells, exact cells, FASTSIM elements) per side, int64."""
+EXACT_GRIDS = {"box": 0, "fitted": 1}          # point_kernels SCHEME_FITTED
+EXACT_DISCRETISATIONS = {"first-order": 0, "richardson": 2, "second-order": 4}
+
+
+def resolution(model, cells=None, exact_grid=None, exact_discretisation=None):
+    """resn of the kernels: (KP cells, exact cells, FASTSIM elements) per side and the exact
+    tier's scheme (the sum of EXACT_GRIDS's and EXACT_DISCRETISATIONS's flags), int64.
+    None: "box" and "first-order" (CONTACT's), for "auto" the calibrated models/switch/
+    thresholds.json "resolution" choice."""
+    r = thresholds()[1].get("resolution") if model in (0, "auto") else None
+    if exact_grid is None:
+        exact_grid = (r or {}).get("exact_grid", "box")
+    if exact_discretisation is None:
+        exact_discretisation = (r or {}).get("exact_discretisation", "first-order")
+    scheme = EXACT_GRIDS[check_choice("exact_grid", exact_grid, EXACT_GRIDS)] + \
+        EXACT_DISCRETISATIONS[check_choice("exact_discretisation", exact_discretisation,
+                                           EXACT_DISCRETISATIONS)]
     if cells is not None:
         if isinstance(cells, bool) or not isinstance(cells, (int, np.integer)) or not 6 <= cells <= GRID_MAX // 2:
             raise WrdynError(f"cells must be an integer in [6, {GRID_MAX // 2}], got {cells!r}")
-        return np.array((cells, cells, AUTO_RESOLUTION[2]), dtype=np.int64)
-    if model in (0, "auto"):
-        r = thresholds()[1].get("resolution")
-        if r:
-            return np.array((r["kp"], r["exact"], AUTO_RESOLUTION[2]), dtype=np.int64)
-    return np.array(AUTO_RESOLUTION, dtype=np.int64)
+        return np.array((cells, cells, AUTO_RESOLUTION[2], scheme), dtype=np.int64)
+    if r:
+        return np.array((r["kp"], r["exact"], AUTO_RESOLUTION[2], scheme), dtype=np.int64)
+    return np.array((*AUTO_RESOLUTION, scheme), dtype=np.int64)
 
 
 def auto_settings():
@@ -144,7 +157,7 @@ def mat_array(material):
 def solve_contact(point, normal_force=None, penetration=None, creepage=None, mu=0.3,
                   material=STEEL, model="auto", gap="asymmetric", dx=None, dy=None,
                   thresholds=None, tangential=None, slope=None, cells=None,
-                  error_estimate=False):
+                  error_estimate=False, exact_grid=None, exact_discretisation=None):
     """Solve the contact patch of a geometry contact point (SI units).
 
     point: a :class:`wrdyn.ContactPoint` (from ``Wheelset.contact_geometry``);
@@ -169,7 +182,16 @@ def solve_contact(point, normal_force=None, penetration=None, creepage=None, mu=
     calibrated tiers' models/switch/thresholds.json "resolution"); error_estimate: when the
     exact solver gave the result, solve it again on a grid 1.5 times coarser and put
     Richardson's estimate of the fine grid's discretisation error (first order:
-    2 |F(1.5 h) - F(h)|) in ``res.discretisation_error`` (costs about 40 % more).
+    2 |F(1.5 h) - F(h)|) in ``res.discretisation_error`` (costs about 40 % more);
+    exact_grid: the exact solver's grid, "box" (the estimated patch box, as above) or
+    "fitted" (a normal pre-pass on a 12-cell grid finds the contact set; ``cells`` then span
+    it plus one pre-pass cell per side); exact_discretisation: "first-order" (CONTACT's
+    steady-rolling slip difference; with "box" it reproduces CONTACT), "richardson" (the
+    tangential forces extrapolated over a second grid 1.5 times coarser on the same box:
+    the first-order error cancelled; the grids hold the fine solution) or "second-order"
+    (the slip's second-order upstream difference, wrdyn.contact.exact.steady_rolling);
+    None: "box", "first-order", for "auto" the calibrated choice (thresholds.json
+    "resolution").
 
     Returns a ContactResult: forces ON THE WHEEL in the point's contact frame, Mz about the
     contact point, grids with x, y from the contact point; ``model`` the model that was used
@@ -207,7 +229,8 @@ def solve_contact(point, normal_force=None, penetration=None, creepage=None, mu=
     out = np.zeros(pk.PO_SIZE)
     thr = switch_settings(thresholds, tangential, slope, m)
     st = pk.solve_point(point._record, pose, prof, kind, m, force_mode, load, xi, eta, phi, mu,
-                        mat, thr, dxy, resolution(m, cells), g, v, ws, grids, grids2, out)
+                        mat, thr, dxy, resolution(m, cells, exact_grid, exact_discretisation), g,
+                        v, ws, grids, grids2, out)
     if st in (3, 6):                 # BAD_INPUT, GRID_TOO_LARGE
         raise WrdynError(f"the grid needed for this patch exceeds {GRID_MAX} x {GRID_MAX} cells "
                          f"at dx={dx!r} m: give a coarser dx")

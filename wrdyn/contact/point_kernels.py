@@ -55,7 +55,7 @@ from .tangential.kernels import ellipse_any as tangential_ellipse, for_model
 from .hertz.kernels import HZ_AX, HZ_BY, HZ_P0, HZ_PEN, hertz
 from .kalker_coefficients import kalker_cij
 from .kp.kernels import R_ROWS, W_ROWS, kp
-from .switch.kernels import HERTZ_FASTSIM, KP, NE_OK, NE_VALUE, NE_YL, NE_YR, \
+from .switch.kernels import EXACT, HERTZ_FASTSIM, KP, NE_OK, NE_VALUE, NE_YL, NE_YR, \
     NE_AMIN, NE_SIZE, nonellipticity, select
 
 (PO_FN, PO_FX, PO_FY, PO_MZ, PO_PEN, PO_AREA, PO_PMAX, PO_MODEL, PO_PARTNER, PO_WEIGHT,
@@ -148,13 +148,14 @@ def _line(pt, roll, wbp, wc, rbp, rc, r0, half, line, t3):
 
 
 @kernel
-def _grid_views(grids, nx, ny):
-    """The NGRID output grids as [nx, ny] views of their rows."""
+def _grid_views(grids, nx, ny, off=0):
+    """The NGRID output grids as [nx, ny] views of their rows (from column off)."""
     m = nx * ny
-    return (grids[0][:m].reshape((nx, ny)), grids[1][:m].reshape((nx, ny)),
-            grids[2][:m].reshape((nx, ny)), grids[3][:m].reshape((nx, ny)),
-            grids[4][:m].reshape((nx, ny)), grids[5][:m].reshape((nx, ny)),
-            grids[6][:m].reshape((nx, ny)), grids[7][:m].reshape((nx, ny)))
+    e = off + m
+    return (grids[0][off:e].reshape((nx, ny)), grids[1][off:e].reshape((nx, ny)),
+            grids[2][off:e].reshape((nx, ny)), grids[3][off:e].reshape((nx, ny)),
+            grids[4][off:e].reshape((nx, ny)), grids[5][off:e].reshape((nx, ny)),
+            grids[6][off:e].reshape((nx, ny)), grids[7][off:e].reshape((nx, ny)))
 
 
 @inline_kernel
@@ -230,14 +231,17 @@ def _warm_store(ws, nx, ny, dx, dy, P, PX, PY):
 
 @kernel
 def _run_grid(model, kind, pt, pose, prof, force_mode, load, xi, eta, phi, mu, e_star, G, nu,
-              tab_g, tab_v, tang, nx, ny, dx, dy, y_off, eps, ws, grids, res):
+              tab_g, tab_v, tang, nx, ny, dx, dy, y_off, eps, ws, grids, res, aux=False,
+              off=0, order=1):
     """KP (model 2; eps its patch parameter, <= 0 Hertz-consistent) or exact (model 3) on a
     gap grid of the given kind; res as _run_fastsim. The exact solver's warm start: loaded
-    unless recording (module doc, "Frozen grids"), stored unless frozen."""
+    unless recording (module doc, "Frozen grids"), stored unless frozen. aux: an auxiliary
+    exact solve (the fitting pre-pass, Richardson's coarse member): cold, not stored, its
+    grids from column off of the grid rows. order: the exact solver's slip difference."""
     dy_s, yaw_s, roll_s, zc = pose[0], pose[1], pose[2], pose[3]
     wbp, wc, rbp, rc, r0, eta0 = prof
     m = nx * ny
-    X, Y, P, PX, PY, SX, SY, ST = _grid_views(grids, nx, ny)
+    X, Y, P, PX, PY, SX, SY, ST = _grid_views(grids, nx, ny, off)
     gap = ws[1][:m].reshape((nx, ny))
     gap_grid(kind, pt, dy_s, yaw_s, roll_s, zc, wbp, wc, rbp, rc, r0, eta0, nx, ny, dx, dy,
              y_off, gap, ws[2])
@@ -264,13 +268,14 @@ def _run_grid(model, kind, pt, pose, prof, force_mode, load, xi, eta, phi, mu, e
         o = ws[9]
         fzm = ws[15][3]
         warm = False
-        if fzm == FZ_OFF or (fzm == FZ_FROZEN and (int(ws[15][4]) & FZ_WARM_PART) != 0):
+        if aux:
+            pass
+        elif fzm == FZ_OFF or (fzm == FZ_FROZEN and (int(ws[15][4]) & FZ_WARM_PART) != 0):
             warm = _warm_load(ws, nx, ny, dx, dy, P, PX, PY)
         st = exact_solve(gap, dx, dy, G, nu, force_mode, fn if force_mode else pen, xi, eta,
                          phi, mu, EXACT_TOL[0], EXACT_TOL[1], 500, 500, warm, SPIN_SHIFT, ws[8], P,
-                         PX, PY, SX,
-                         SY, ST, o)
-        if st == OK and fzm != FZ_FROZEN:
+                         PX, PY, SX, SY, ST, o, order)
+        if st == OK and fzm != FZ_FROZEN and not aux:
             _warm_store(ws, nx, ny, dx, dy, P, PX, PY)
         res[0] = o[EX_FN]
         res[1] = o[EX_FX]
@@ -301,6 +306,79 @@ def _run_hertz(pt, fn_est, force_mode, load, gap0, xi, eta, phi, mu, e_star, G, 
     return st
 
 
+# the exact tier's discretisation (resn[3], a sum of flags; module doc): 0 CONTACT's on the
+# estimated box; FITTED the grid fitted to the contact set; RICHARDSON the tangential forces
+# extrapolated over a coarser grid; SECOND the second-order slip difference (steady_rolling)
+SCHEME_FITTED, SCHEME_RICHARDSON, SCHEME_SECOND = 1, 2, 4
+FIT_CELLS = 12          # cells per side of the normal pre-pass that fits the exact grid
+RICH_RATIO = 1.5        # Richardson's coarse member: this many times the fine spacing
+
+
+@kernel
+def _fit_box(kind, pt, pose, prof, force_mode, load, mu, e_star, G, nu, tab_g, tab_v, tang,
+             box, ws, grids, res):
+    """The contact-fitted box (y_l, y_r, half-length) [m] of the exact grid: the normal
+    problem alone on the estimated box at FIT_CELLS cells per side, its contact set's extent
+    plus one of its cells on each side (the edge of the discrete set is within a cell of the
+    true one). Returns (ok, y_l, y_r, half-length); not ok (the estimated box then stays):
+    no contact, not converged, or the set touches the box's edge."""
+    yl, yr, hl = box[0], box[1], box[2]
+    width = yr - yl
+    y_off = 0.5 * (yl + yr)
+    n = FIT_CELLS
+    dx = 2.0 * hl / n
+    dy = width / n
+    nx = n + 1
+    ny = n + 1
+    st = _run_grid(EXACT, kind, pt, pose, prof, force_mode, load, 0.0, 0.0, 0.0, mu, e_star,
+                   G, nu, tab_g, tab_v, tang, nx, ny, dx, dy, y_off, -1.0, ws, grids, res, True)
+    if st != OK or res[7] != 0.0:
+        return False, yl, yr, hl
+    P = grids[2][:nx * ny].reshape((nx, ny))
+    imin, imax, jmin, jmax = nx, -1, ny, -1
+    for i in range(nx):
+        for j in range(ny):
+            if P[i, j] > 0.0:
+                imin = min(imin, i)
+                imax = max(imax, i)
+                jmin = min(jmin, j)
+                jmax = max(jmax, j)
+    if imax < 0:
+        return False, yl, yr, hl
+    c = (nx - 1) * 0.5
+    hl_f = max(abs((imin - c) * dx), abs((imax - c) * dx)) + dx
+    yl_f = y_off + (jmin - c) * dy - dy
+    yr_f = y_off + (jmax - c) * dy + dy
+    return True, yl_f, yr_f, hl_f
+
+
+@kernel
+def _richardson(kind, pt, pose, prof, force_mode, load, xi, eta, phi, mu, e_star, G, nu,
+                tab_g, tab_v, tang, nx, ny, dx, dy, y_off, ws, grids, res):
+    """Richardson's extrapolation of the exact solution in res (grid nx x ny, dx, dy) over a
+    coarse member on the same box (RICH_RATIO times the spacing, its grids beyond the fine
+    ones' in the grid rows): the tangential forces F* = F(h) + (F(h) - F(H)) h / (H - h),
+    the steady-rolling discretisation being first order in the spacing. res[1..3] replaced
+    when the coarse member is OK and inside its grid; returns 1.0 then, else 0.0."""
+    nxc = max(int(round((nx - 1) / RICH_RATIO)), 2) + 1
+    nyc = max(int(round((ny - 1) / RICH_RATIO)), 2) + 1
+    dxc = (nx - 1) * dx / (nxc - 1)
+    dyc = (ny - 1) * dy / (nyc - 1)
+    if nx * ny + nxc * nyc > grids.shape[1]:
+        return 0.0
+    rc = ws[11][48:62]
+    st = _run_grid(EXACT, kind, pt, pose, prof, force_mode, load, xi, eta, phi, mu, e_star,
+                   G, nu, tab_g, tab_v, tang, nxc, nyc, dxc, dyc, y_off, -1.0, ws, grids, rc,
+                   True, nx * ny)
+    if st != OK or rc[7] != 0.0:
+        return 0.0
+    h = math.sqrt(dx * dy)
+    k = h / (math.sqrt(dxc * dyc) - h)
+    for m in range(1, 4):
+        res[m] = res[m] + k * (res[m] - rc[m])
+    return 1.0
+
+
 @kernel
 def _run(model, kind, pt, pose, prof, fn_est, force_mode, load, gap0, xi, eta, phi, mu,
          e_star, G, nu, tab_g, tab_v, tang, hz, box, dxy, resn, ws, grids, res, fz_slot, fz_at):
@@ -315,6 +393,8 @@ def _run(model, kind, pt, pose, prof, fn_est, force_mode, load, gap0, xi, eta, p
     nmax_y = ws[4].shape[0] // W_ROWS
     fzm = ws[15][3]
     parts = int(ws[15][4])
+    scheme = resn[3] if resn.shape[0] > 3 else 0
+    order = 2 if (scheme & SCHEME_SECOND) != 0 else 1
     if fz_slot >= 0 and fzm == FZ_FROZEN and (parts & FZ_GRID_PART) != 0:
         rec = ws[16][fz_slot]
         nx = int(rec[fz_at])
@@ -326,15 +406,24 @@ def _run(model, kind, pt, pose, prof, fn_est, force_mode, load, gap0, xi, eta, p
         if nx < 2 or ny < 2 or nx > nmax_x or ny > nmax_y or nx * ny > ws[1].shape[0]:
             return GRID_TOO_LARGE
         st = _run_grid(model, kind, pt, pose, prof, force_mode, load, xi, eta, phi, mu, e_star,
-                       G, nu, tab_g, tab_v, tang, nx, ny, dx, dy, y_off, eps, ws, grids, res)
+                       G, nu, tab_g, tab_v, tang, nx, ny, dx, dy, y_off, eps, ws, grids, res,
+                       False, 0, order)
         res[10] = 0
         res[11] = dx
         res[12] = dy
         res[13] = y_off
         if res[7] != 0.0 and st != NO_CONTACT:
             return EDGE
+        if model == EXACT and (scheme & SCHEME_RICHARDSON) != 0 and st == OK:
+            _richardson(kind, pt, pose, prof, force_mode, load, xi, eta, phi, mu, e_star, G,
+                        nu, tab_g, tab_v, tang, nx, ny, dx, dy, y_off, ws, grids, res)
         return st
     yl, yr, hl = box[0], box[1], box[2]
+    if model == EXACT and (scheme & SCHEME_FITTED) != 0:
+        ok, yl_f, yr_f, hl_f = _fit_box(kind, pt, pose, prof, force_mode, load, mu, e_star, G,
+                                        nu, tab_g, tab_v, tang, box, ws, grids, res)
+        if ok:
+            yl, yr, hl = yl_f, yr_f, hl_f
     width = yr - yl
     y_off = 0.5 * (yl + yr)
     if dxy[0] > 0.0:
@@ -351,7 +440,8 @@ def _run(model, kind, pt, pose, prof, fn_est, force_mode, load, gap0, xi, eta, p
         if nx > nmax_x or ny > nmax_y or nx * ny > ws[1].shape[0]:
             return GRID_TOO_LARGE
         st = _run_grid(model, kind, pt, pose, prof, force_mode, load, xi, eta, phi, mu, e_star,
-                       G, nu, tab_g, tab_v, tang, nx, ny, dx, dy, y_off, -1.0, ws, grids, res)
+                       G, nu, tab_g, tab_v, tang, nx, ny, dx, dy, y_off, -1.0, ws, grids, res,
+                       False, 0, order)
         res[10] = grow
         res[11] = dx
         res[12] = dy
@@ -363,6 +453,9 @@ def _run(model, kind, pt, pose, prof, fn_est, force_mode, load, gap0, xi, eta, p
             break
         nx = min(int(nx * 1.5) + 1, nmax_x)
         ny = min(int(ny * 1.5) + 1, nmax_y)
+    if model == EXACT and (scheme & SCHEME_RICHARDSON) != 0 and st == OK:
+        _richardson(kind, pt, pose, prof, force_mode, load, xi, eta, phi, mu, e_star, G, nu,
+                    tab_g, tab_v, tang, nx, ny, dx, dy, y_off, ws, grids, res)
     if fz_slot >= 0 and fzm == FZ_RECORD:
         rec = ws[16][fz_slot]
         rec[fz_at] = nx

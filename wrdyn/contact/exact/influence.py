@@ -52,24 +52,42 @@ def rect_integral(x, y, hx, hy, which):
 
 
 @kernel
-def build_kernels(nx, ny, hx, hy, G, nu, kzz, kxx, kyy, kxy):
+def _corner_row(x, ny, hy, out):
+    """The four primitives at the element corners (x, y_d), y_d = (d - ny + 1/2) hy,
+    d = 0..2ny-1: out[which, d]."""
+    for d in range(2 * ny):
+        y = (d - ny + 0.5) * hy
+        for w in range(4):
+            out[w, d] = _corner(x, y, w)
+
+
+@kernel
+def build_kernels(nx, ny, hx, hy, G, nu, kzz, kxx, kyy, kxy, corners):
     """Offset kernels [(2nx+1), (2ny-1)] (x offsets -nx..nx, one extra row for the upstream
-    neighbour of the front row): index [di + nx, dj + ny - 1]."""
+    neighbour of the front row): index [di + nx, dj + ny - 1]. The rectangle integrals are
+    differences of the primitives at the element corners, which neighbouring offsets share:
+    the primitives are evaluated once per corner of the (2nx+2) x 2ny corner lattice (two
+    rows at a time in corners[2, 4, >= 2ny], scratch), not four times per offset."""
     c = 1.0 / (math.pi * G)
+    _corner_row((-nx - 0.5) * hx, ny, hy, corners[0])
     for a in range(2 * nx + 1):
-        x = (a - nx) * hx
+        lo = corners[a % 2]
+        hi = corners[(a + 1) % 2]
+        _corner_row((a - nx + 0.5) * hx, ny, hy, hi)
         for b in range(2 * ny - 1):
-            y = (b - (ny - 1)) * hy
-            i1 = rect_integral(x, y, hx, hy, 0)
+            i1 = hi[0, b + 1] - lo[0, b + 1] - hi[0, b] + lo[0, b]
+            ixx = hi[1, b + 1] - lo[1, b + 1] - hi[1, b] + lo[1, b]
+            iyy = hi[2, b + 1] - lo[2, b + 1] - hi[2, b] + lo[2, b]
+            ixy = hi[3, b + 1] - lo[3, b + 1] - hi[3, b] + lo[3, b]
             kzz[a, b] = c * (1.0 - nu) * i1
-            kxx[a, b] = c * ((1.0 - nu) * i1 + nu * rect_integral(x, y, hx, hy, 1))
-            kyy[a, b] = c * ((1.0 - nu) * i1 + nu * rect_integral(x, y, hx, hy, 2))
-            kxy[a, b] = c * nu * rect_integral(x, y, hx, hy, 3)
+            kxx[a, b] = c * ((1.0 - nu) * i1 + nu * ixx)
+            kyy[a, b] = c * ((1.0 - nu) * i1 + nu * iyy)
+            kxy[a, b] = c * nu * ixy
 
 
 def kernels(nx, ny, hx, hy, material):
     """The four offset kernels for an nx x ny grid of hx x hy elements."""
     shape = (2 * nx + 1, 2 * ny - 1)
     k = [np.empty(shape) for _ in range(4)]
-    build_kernels(nx, ny, hx, hy, material.G, material.nu, *k)
+    build_kernels(nx, ny, hx, hy, material.G, material.nu, *k, np.empty((2, 4, 2 * ny)))
     return k

@@ -66,58 +66,67 @@ def workspace(nx_max, ny_max):
 
 
 @kernel
-def _setup(nx, ny, dx, dy, G, nu, ws):
-    """Build kernels, transforms, plan and the dense normal matrix unless already built."""
+def _setup(nx, ny, dx, dy, G, nu, ws, order=1, need_fft=True):
+    """Build kernels, the difference kernels of the slip's order (steady_rolling) and the
+    dense normal matrix unless already built for this grid; the FFT plan and the kernels'
+    transforms too when need_fft (a route by FFT is possible on this grid: building them
+    costs more than a small grid's whole solve). key[7]: transforms built for the key."""
     key = ws[0]
-    if (key[0] == nx and key[1] == ny and key[2] == dx and key[3] == dy and key[4] == G
-            and key[5] == nu):
-        return
     nk = (2 * nx + 1) * (2 * ny - 1)
     kb = ws[1]
-    kzz = kb[0][:nk].reshape((2 * nx + 1, 2 * ny - 1))
-    kxx = kb[1][:nk].reshape((2 * nx + 1, 2 * ny - 1))
-    kyy = kb[2][:nk].reshape((2 * nx + 1, 2 * ny - 1))
-    kxy = kb[3][:nk].reshape((2 * nx + 1, 2 * ny - 1))
-    build_kernels(nx, ny, dx, dy, G, nu, kzz, kxx, kyy, kxy)
-    p0 = next_pow2_k(2 * nx)
-    p1 = next_pow2_k(2 * ny)
-    rev0 = ws[4][0][:p0]
-    rev1 = ws[4][1][:p1]
-    tw0 = ws[5][0][:max(p0 // 2, 1)]
-    tw1 = ws[5][1][:max(p1 // 2, 1)]
-    plan_into(p0, rev0, tw0)
-    plan_into(p1, rev1, tw1)
-    col = ws[7][:p0]
-    for m in range(4):
-        kh = ws[2][m][:p0 * p1].reshape((p0, p1))
-        src = kb[m][:nk].reshape((2 * nx + 1, 2 * ny - 1))
-        place_kernel(src, nx, ny, kh)
-        fft2(kh, rev0, tw0, rev1, tw1, False, col)
-    nd = 2 * nx * (2 * ny - 1)
-    difference_kernels(nx, ny, dx, kxx, kyy, kxy, ws[3][0][:nd].reshape((2 * nx, 2 * ny - 1)),
-                       ws[3][1][:nd].reshape((2 * nx, 2 * ny - 1)),
-                       ws[3][2][:nd].reshape((2 * nx, 2 * ny - 1)))
-    n = nx * ny
-    if n <= DENSE_NORMAL_MAX:
-        dense_matrix(kzz, nx, ny, ws[9][:n * n].reshape((n, n)))
-    key[0] = nx
-    key[1] = ny
-    key[2] = dx
-    key[3] = dy
-    key[4] = G
-    key[5] = nu
+    if not (key[0] == nx and key[1] == ny and key[2] == dx and key[3] == dy and key[4] == G
+            and key[5] == nu and key[6] == order):
+        kzz = kb[0][:nk].reshape((2 * nx + 1, 2 * ny - 1))
+        kxx = kb[1][:nk].reshape((2 * nx + 1, 2 * ny - 1))
+        kyy = kb[2][:nk].reshape((2 * nx + 1, 2 * ny - 1))
+        kxy = kb[3][:nk].reshape((2 * nx + 1, 2 * ny - 1))
+        build_kernels(nx, ny, dx, dy, G, nu, kzz, kxx, kyy, kxy,
+                      ws[19][:16 * ny].reshape((2, 4, 2 * ny)))
+        nd = 2 * nx * (2 * ny - 1)
+        difference_kernels(nx, ny, dx, kxx, kyy, kxy,
+                           ws[3][0][:nd].reshape((2 * nx, 2 * ny - 1)),
+                           ws[3][1][:nd].reshape((2 * nx, 2 * ny - 1)),
+                           ws[3][2][:nd].reshape((2 * nx, 2 * ny - 1)), order)
+        n = nx * ny
+        if n <= DENSE_NORMAL_MAX:
+            dense_matrix(kzz, nx, ny, ws[9][:n * n].reshape((n, n)))
+        key[0] = nx
+        key[1] = ny
+        key[2] = dx
+        key[3] = dy
+        key[4] = G
+        key[5] = nu
+        key[6] = order
+        key[7] = 0.0
+    if need_fft and key[7] != 1.0:
+        p0 = next_pow2_k(2 * nx)
+        p1 = next_pow2_k(2 * ny)
+        rev0 = ws[4][0][:p0]
+        rev1 = ws[4][1][:p1]
+        tw0 = ws[5][0][:max(p0 // 2, 1)]
+        tw1 = ws[5][1][:max(p1 // 2, 1)]
+        plan_into(p0, rev0, tw0)
+        plan_into(p1, rev1, tw1)
+        col = ws[7][:p0]
+        for m in range(4):
+            kh = ws[2][m][:p0 * p1].reshape((p0, p1))
+            src = kb[m][:nk].reshape((2 * nx + 1, 2 * ny - 1))
+            place_kernel(src, nx, ny, kh)
+            fft2(kh, rev0, tw0, rev1, tw1, False, col)
+        key[7] = 1.0
 
 
 @kernel
 def exact_solve(gap, dx, dy, G, nu, force_mode, target, xi, eta, phi, mu, normal_tol,
                 tangential_tol, max_iter, dense_max, warm, spin_shift, ws, p, qx, qy, sx, sy,
-                stick, out):
+                stick, out, order=1):
     """Exact solution on gap[nx, ny] [m] (spacings dx, dy [m]); G [Pa], nu [-];
     force_mode: target is the normal force [N], else the penetration [m]; dense_max: largest
     contact-element count for the dense steady-rolling operator (0: always FFT); warm: p and
     qx, qy hold a previous solution on this grid to start the normal and tangential problems
     from;
-    spin_shift: see :data:`steady_rolling.SPIN_SHIFT`.
+    spin_shift: see :data:`steady_rolling.SPIN_SHIFT`; order: the slip's upstream difference,
+    1 (CONTACT's) or 2 (second order, :mod:`steady_rolling`; the spin shift is then 0).
     Writes the grids and out (see the module doc); returns the status of the worse of the two
     problems."""
     nx, ny = gap.shape
@@ -125,7 +134,11 @@ def exact_solve(gap, dx, dy, G, nu, force_mode, target, xi, eta, phi, mu, normal
         out[k] = 0.0
     if nx * ny > ws[10].shape[1] or nx < 2 or ny < 2:
         return BAD_INPUT
-    _setup(nx, ny, dx, dy, G, nu, ws)
+    n = nx * ny
+    # an FFT route is possible: the normal problem above the dense matrix's size, steady
+    # rolling when the contact set may exceed the dense operator's
+    need_fft = n > DENSE_NORMAL_MAX or n > min(dense_max, DENSE_MAX)
+    _setup(nx, ny, dx, dy, G, nu, ws, order, need_fft)
     nk = (2 * nx + 1) * (2 * ny - 1)
     p0 = next_pow2_k(2 * nx)
     p1 = next_pow2_k(2 * ny)
@@ -251,20 +264,21 @@ def exact_solve(gap, dx, dy, G, nu, force_mode, target, xi, eta, phi, mu, normal
         T32 = ws[14][:1].reshape((1, 1))
         cx = nx
         cy = ny - 1
-        dgx = (kxx[cx, cy] - kxx[cx + 1, cy]) / dx
-        dgy = (kyy[cx, cy] - kyy[cx + 1, cy]) / dx
+        dgx = dxx[cx, cy]
+        dgy = dyy[cx, cy]
         for k in range(nc):
             tdiag[2 * k] = dgx
             tdiag[2 * k + 1] = dgy
     pk = (not dense_t, ci, cj, dx, gq0, gq1, gu0, gu1, hxx, hyy, hxy, rev0, tw0, rev1, tw1,
-          buf, col)
+          buf, col, order)
     tinfo = ws[23][8:16]
     m1 = GMRES_M + 1
+    shift = spin_shift if order == 1 else 0.0
+    nmax = min(max_iter, NEWTON_MAX)
     st_t = steady_rolling(
         p, dx, dy, T, T32, tdiag, ws[16][:n2], ws[17][:n2], ci, cj, nc, lx, ly, xi, eta, phi,
-        mu, spin_shift, tangential_tol, min(max_iter, NEWTON_MAX), warm, qx, qy, sx, sy, stick,
-        ws[18], ws[19],
-        ws[20][:m1 * n2].reshape((m1, n2)), ws[21], tinfo, pk)
+        mu, shift, tangential_tol, nmax, warm, qx, qy, sx, sy, stick, ws[18], ws[19],
+        ws[20][:m1 * n2].reshape((m1, n2)), ws[21], tinfo, pk, order)
     out[EX_TIT] = tinfo[0]
     out[EX_OPS] = tinfo[2]
     out[EX_DENSE] = 1.0 if dense_t else 0.0

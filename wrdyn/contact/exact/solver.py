@@ -23,7 +23,7 @@ def _workspace(nx, ny):
 
 def exact(gap, dx, dy, material, normal_force, penetration, creepage, mu,
           normal_tol=NORMAL_TOL, tangential_tol=TANGENTIAL_TOL, max_iter=500,
-          dense_max=ek.DENSE_MAX, warm_start=None, spin_shift=SPIN_SHIFT):
+          dense_max=ek.DENSE_MAX, warm_start=None, spin_shift=SPIN_SHIFT, order=1):
     """Normal problem (Polonsky-Keer, prescribed load or penetration), then steady rolling.
 
     The workspace is cached per grid shape and reused between calls: call it from one
@@ -33,7 +33,8 @@ def exact(gap, dx, dy, material, normal_force, penetration, creepage, mu,
     from its pressure (prescribed load), the tangential one from its tractions (its slip and
     adhesion sets follow from them).
     spin_shift: elements upstream at which the spin's rigid slip is taken (a discretisation
-    choice, benchmarks/spin_discretisation.py).
+    choice, benchmarks/spin_discretisation.py); order: the slip's upstream difference, 1
+    (CONTACT's) or 2 (second order; the spin shift is then 0: :mod:`steady_rolling`).
     """
     nx, ny = gap.shape
     ws = _workspace(nx, ny)
@@ -57,7 +58,7 @@ def exact(gap, dx, dy, material, normal_force, penetration, creepage, mu,
                         float(normal_force if force_mode else penetration), float(xi),
                         float(eta), float(phi), float(mu), normal_tol, tangential_tol,
                         int(max_iter), int(dense_max), warm, float(spin_shift), ws, p, qx,
-                        qy, sx, sy, stick, out)
+                        qy, sx, sy, stick, out, int(order))
     return result_from_kernel("exact", st, out, nx, ny, dx, dy, p, qx, qy, sx, sy, stick)
 
 

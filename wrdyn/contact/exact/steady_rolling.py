@@ -39,6 +39,14 @@ default of CONTACT, Vollebregt, whose source calls its factor facphi). At the el
 before) the spin-induced Fy of an 11 x 11 grid was 10-12 % small and converged only slowly;
 benchmarks/spin_discretisation.py measures the coarse-grid error against the refined limit
 for shifts 0, 1/6, 1/2.
+
+Second order (``order=2``, SECOND_ORDER): the upstream difference above is CONTACT's, and it
+makes the forces first order in hx (the slip is the difference quotient at x_I + hx/2, the
+traction bound at x_I). The option replaces it by the second-order upstream difference at
+x_I, s_I = w_I + (3 u_I - 4 u_I+ + u_I++) / (2 hx) (BDF2: steady rolling is the transient
+problem at the time step hx / V, and this is that problem's two-step backward difference
+formula), with the rigid slip at x_I (no spin shift). The contact set never reaches the grid's
+first and last rows (an edge patch is flagged and the grid grown), so I++ is on the grid.
 """
 import math
 
@@ -52,20 +60,29 @@ from ...kernels.status import NOT_CONVERGED, OK
 DENSE_MAX = 500       # contact elements (T: 2 n_c x 2 n_c doubles, 8 MB); measured: 4x faster
                       # than the FFT route at 20 x 20, no gain at 32 x 32
 SPIN_SHIFT = 1.0 / 6.0   # upstream shift of x in the spin's rigid slip, in elements
+SECOND_ORDER = 2      # ``order`` of the second-order slip difference (module doc)
 FORCING = 1e-2        # relative GMRES tolerance per Newton step
 LINE_SEARCH = 30      # halvings of the Newton step at most
 NEWTON_MAX = 60       # Newton steps at most
 
 
 @kernel
-def difference_kernels(nx, ny, hx, kxx, kyy, kxy, dxx, dyy, dxy):
+def difference_kernels(nx, ny, hx, kxx, kyy, kxy, dxx, dyy, dxy, order=1):
     """d[di, dj] = (K[di] - K[di + 1]) / hx for the x offsets -nx..nx-1 (the steady operator's
-    offset kernels: T[I, J] = d(I - J))."""
+    offset kernels: T[I, J] = d(I - J)); order 2: the second-order upstream difference
+    (3 K[di] - 4 K[di + 1] + K[di + 2]) / (2 hx) (see SECOND_ORDER), first order at the
+    last offset (only reached by a patch at the grid's edge)."""
     for a in range(2 * nx):
+        second = order == 2 and a + 2 <= 2 * nx
         for b in range(2 * ny - 1):
-            dxx[a, b] = (kxx[a, b] - kxx[a + 1, b]) / hx
-            dyy[a, b] = (kyy[a, b] - kyy[a + 1, b]) / hx
-            dxy[a, b] = (kxy[a, b] - kxy[a + 1, b]) / hx
+            if second:
+                dxx[a, b] = (3.0 * kxx[a, b] - 4.0 * kxx[a + 1, b] + kxx[a + 2, b]) / (2.0 * hx)
+                dyy[a, b] = (3.0 * kyy[a, b] - 4.0 * kyy[a + 1, b] + kyy[a + 2, b]) / (2.0 * hx)
+                dxy[a, b] = (3.0 * kxy[a, b] - 4.0 * kxy[a + 1, b] + kxy[a + 2, b]) / (2.0 * hx)
+            else:
+                dxx[a, b] = (kxx[a, b] - kxx[a + 1, b]) / hx
+                dyy[a, b] = (kyy[a, b] - kyy[a + 1, b]) / hx
+                dxy[a, b] = (kxy[a, b] - kxy[a + 1, b]) / hx
 
 
 @kernel
@@ -96,9 +113,10 @@ def _dot(T, T32, v, r, v32, r32, single, pk):
     """r = T v over the contact elements: the dense operator (float32 when single is set), or,
     on the FFT route (pk[0] set), the packed FFT product on the grid and its upstream
     differences. pk = (fft, ci, cj, hx, qx, qy, ux, uy, khx, khy, khxy, rev0, tw0, rev1, tw1,
-    buf, col)."""
+    buf, col, order)."""
     if pk[0]:
-        fft, ci, cj, hx, qxg, qyg, uxg, uyg, khx, khy, khxy, rev0, tw0, rev1, tw1, buf, col = pk
+        fft, ci, cj, hx, qxg, qyg, uxg, uyg, khx, khy, khxy, rev0, tw0, rev1, tw1, buf, col, \
+            order = pk
         nx, ny = qxg.shape
         for i in range(nx):
             for j in range(ny):
@@ -112,8 +130,12 @@ def _dot(T, T32, v, r, v32, r32, single, pk):
         for a in range(nc):
             i = ci[a]
             j = cj[a]
-            r[2 * a] = (uxg[i, j] - uxg[i + 1, j]) / hx
-            r[2 * a + 1] = (uyg[i, j] - uyg[i + 1, j]) / hx
+            if order == 2 and i + 2 <= nx:
+                r[2 * a] = (3.0 * uxg[i, j] - 4.0 * uxg[i + 1, j] + uxg[i + 2, j]) / (2.0 * hx)
+                r[2 * a + 1] = (3.0 * uyg[i, j] - 4.0 * uyg[i + 1, j] + uyg[i + 2, j]) / (2.0 * hx)
+            else:
+                r[2 * a] = (uxg[i, j] - uxg[i + 1, j]) / hx
+                r[2 * a + 1] = (uyg[i, j] - uyg[i + 1, j]) / hx
     elif single:
         for k in range(v.shape[0]):
             v32[k] = v[k]
@@ -175,9 +197,11 @@ def _jacobian_parts(z, gb, nc, dP):
 
 
 @kernel
-def _prec_solve(r, x, nc, up, dP):
+def _prec_solve(r, x, nc, up, dP, order):
     """x = M^-1 r, M the Jacobian with T replaced by its self and upstream coefficients:
-    forward substitution front first, x_a = r_a + dP_a x_up(a)."""
+    forward substitution front first, x_a = r_a + dP_a x_up(a); second order (the
+    difference's weights 3/2, -2, 1/2 relative to the self one): x_a = r_a +
+    dP_a (4/3 x_up(a) - 1/3 x_up(up(a)))."""
     for a in range(nc):
         xx = r[2 * a]
         xy = r[2 * a + 1]
@@ -185,6 +209,13 @@ def _prec_solve(r, x, nc, up, dP):
         if u >= 0:
             ux = x[2 * u]
             uy = x[2 * u + 1]
+            if order == 2:
+                ux *= 4.0 / 3.0
+                uy *= 4.0 / 3.0
+                u2 = up[u]
+                if u2 >= 0:
+                    ux -= x[2 * u2] / 3.0
+                    uy -= x[2 * u2 + 1] / 3.0
             xx += dP[3 * a] * ux + dP[3 * a + 1] * uy
             xy += dP[3 * a + 1] * ux + dP[3 * a + 2] * uy
         x[2 * a] = xx
@@ -204,7 +235,7 @@ def _jacobian_apply(v, out, nc, rho, dP, T, T32, rbuf, v32, r32, pk):
 
 @kernel
 def _newton_direction(F, d, nc, up, rho, dP, T, T32, V, H, cs, sn, g, y, zb, w, rbuf, v32,
-                      r32, ops, max_steps, pk):
+                      r32, ops, max_steps, pk, order):
     """d = -J^-1 F by right-preconditioned restarted GMRES to |residual| <= FORCING |F|."""
     n = 2 * nc
     m = V.shape[0] - 1
@@ -217,7 +248,7 @@ def _newton_direction(F, d, nc, up, rho, dP, T, T32, V, H, cs, sn, g, y, zb, w, 
     while steps < max_steps:
         kk = 0
         for jj in range(m):
-            _prec_solve(V[jj], zb, nc, up, dP)
+            _prec_solve(V[jj], zb, nc, up, dP, order)
             _jacobian_apply(zb, w, nc, rho, dP, T, T32, rbuf, v32, r32, pk)
             ops[0] += 1
             hk = arnoldi_step(w, V, H, jj, n)
@@ -230,25 +261,27 @@ def _newton_direction(F, d, nc, up, rho, dP, T, T32, V, H, cs, sn, g, y, zb, w, 
         if res <= stop or hk == 0.0 or steps >= max_steps:
             break
         # restart: residual of the preconditioned system at y
-        _prec_solve(y, zb, nc, up, dP)
+        _prec_solve(y, zb, nc, up, dP, order)
         _jacobian_apply(zb, w, nc, rho, dP, T, T32, rbuf, v32, r32, pk)
         ops[0] += 1
         for k in range(n):
             w[k] = -F[k] - w[k]
         if start_cycle(w, V, g, n, m) <= stop:
             break
-    _prec_solve(y, d, nc, up, dP)
+    _prec_solve(y, d, nc, up, dP, order)
 
 
 @kernel
 def steady_rolling(p, hx, hy, T, T32, tdiag, v32, r32, ci, cj, nc, lx, ly, xi, eta, phi, mu,
-                   spin_shift, tol, maxit, warm, qx, qy, sx, sy, stick, iw, fw, V, H, info, pk):
+                   spin_shift, tol, maxit, warm, qx, qy, sx, sy, stick, iw, fw, V, H, info, pk,
+                   order=1):
     """Steady rolling over the nc contact elements (ci, cj sorted front first: i descending).
     T from :func:`build_operator` (T32 its float32 copy; v32, r32 float32 [2 nc]), tdiag its
     diagonal [2 nc]; lx, ly the simplified theory's flexibilities of the cold start;
     spin_shift: x of the spin's rigid slip taken that many elements upstream (SPIN_SHIFT).
     warm: start from the tractions in qx, qy (a previous solution; clipped to the bound), else
     from the simplified theory. Outputs qx, qy, slip sx, sy, stick on the grid.
+    order: the slip's upstream difference, 1 (CONTACT's) or 2 (SECOND_ORDER).
     Converged when max |F| <= tol mu max(p). Workspace iw int64 [2 nc + (nx+1) ny],
     fw float64 [33 nc + 3 (m+1)]. info = (Newton steps, max |F| / (mu max p), products,
     line-search halvings)."""
@@ -323,7 +356,7 @@ def steady_rolling(p, hx, hy, T, T32, tdiag, v32, r32, ci, cj, nc, lx, ly, xi, e
         it += 1
         _jacobian_parts(z, gb, nc, dP)
         _newton_direction(F, d, nc, up, rho, dP, T, T32, V, H, cs, sn, g, y, zb, w, rbuf,
-                          v32, r32, ops, 4 * m, pk)
+                          v32, r32, ops, 4 * m, pk, order)
         # backtracking on |F|_2
         t = 1.0
         for _ in range(LINE_SEARCH):
