@@ -10,7 +10,7 @@ import numpy as np
 from . import point_kernels as pk
 from . import wheel_kernels as wk
 from .kalker_coefficients import table
-from .point import AUTO_RESOLUTION, auto_settings, point_workspace
+from .point import auto_settings, kernel_resolution, point_workspace
 from ..geometry import kernels as gkern
 
 FMU_GRID_MAX = 64        # cells per side of the KP / exact grids inside the FMU
@@ -54,7 +54,7 @@ def workspace(grid_max=FMU_GRID_MAX, warm_slots=0, freeze_slots=0):
             np.zeros((wk.MAX_POINTS, 3)), np.zeros(wk.MAX_POINTS),
             np.zeros((wk.MAX_POINTS, pk.PO_SIZE)), np.zeros(wk.WH_SIZE), np.zeros(2),
             np.zeros(4), np.zeros(3), np.zeros(2), auto_settings(),
-            np.array(AUTO_RESOLUTION, dtype=np.int64), ws, np.zeros((pk.NGRID, n)),
+            kernel_resolution(), ws, np.zeros((pk.NGRID, n)),
             np.zeros((pk.NGRID, n)))
 
 

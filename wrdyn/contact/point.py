@@ -85,6 +85,15 @@ def resolution(model, cells=None, exact_grid=None, exact_discretisation=None):
     return np.array((*AUTO_RESOLUTION, scheme), dtype=np.int64)
 
 
+def kernel_resolution():
+    """resn of the callers that serve every model with one array (the dynamics, the FMU,
+    batches): AUTO_RESOLUTION for an explicitly chosen model (CONTACT's discretisation for the
+    exact solver), then auto's exact tier, the calibrated cells and scheme
+    (models/switch/thresholds.json "resolution"), int64[6]."""
+    a = resolution(0)
+    return np.array((*AUTO_RESOLUTION, 0, a[1], a[3]), dtype=np.int64)
+
+
 def auto_settings():
     """thr of the kernels for batches, the dynamics and the FMU: the calibrated thresholds and
     the calibrated tiers' tangential settings (applied under auto only)."""

@@ -16,8 +16,10 @@ and the wheelset pose, and
 
 Outputs: grids of the dominant model in ``grids`` rows (X, Y, P, TX, TY, SX, SY, STICK; each
 viewed as [nx, ny], nx, ny in out), and out[PO_SIZE] (see the PO_* names).
-Resolution: ``resn`` = (KP cells per side, exact cells per side) when dx = 0, and FASTSIM's
-elements per strip and strips (FASTSIM_N when resn has two entries).
+Resolution: ``resn`` = (KP cells per side, exact cells per side) when dx = 0, FASTSIM's
+elements per strip and strips (FASTSIM_N when resn has two entries), the exact tier's scheme
+(SCHEME_* flags; 0 CONTACT's on the box), and, for callers that serve every model with one
+resn (the dynamics, the FMU), the exact cells and scheme that auto's exact tier takes.
 
 Frozen grids (for derivatives by differences): the grid models' grid (bounds, spacing, cell
 count) follows the patch estimate of each position, so two positions a tiny step apart can
@@ -381,9 +383,13 @@ def _richardson(kind, pt, pose, prof, force_mode, load, xi, eta, phi, mu, e_star
 
 @kernel
 def _run(model, kind, pt, pose, prof, fn_est, force_mode, load, gap0, xi, eta, phi, mu,
-         e_star, G, nu, tab_g, tab_v, tang, hz, box, dxy, resn, ws, grids, res, fz_slot, fz_at):
+         e_star, G, nu, tab_g, tab_v, tang, hz, box, dxy, resn, ws, grids, res, fz_slot, fz_at,
+         auto=False):
     """One model; for the grid models the box (y_l, y_r, half-length) sets the grid, grown
     while the patch touches its edge. res[10] = growth steps, res[11..13] = dx, dy, y_off.
+    auto: the switch chose the model; its exact tier then takes resn[4] cells and the scheme
+    resn[5] when resn has them (the callers that serve every model with one resn: the
+    dynamics and the FMU), else resn[1] and resn[3].
     fz_slot >= 0: the point's freeze record ws[16][fz_slot] (module doc), its grid at
     column fz_at: recorded (FZ_RECORD) or reused (FZ_FROZEN; no growth)."""
     if model == HERTZ_FASTSIM:
@@ -394,6 +400,10 @@ def _run(model, kind, pt, pose, prof, fn_est, force_mode, load, gap0, xi, eta, p
     fzm = ws[15][3]
     parts = int(ws[15][4])
     scheme = resn[3] if resn.shape[0] > 3 else 0
+    n_exact = resn[1]
+    if auto and resn.shape[0] > 5:
+        n_exact = resn[4]
+        scheme = resn[5]
     order = 2 if (scheme & SCHEME_SECOND) != 0 else 1
     if fz_slot >= 0 and fzm == FZ_FROZEN and (parts & FZ_GRID_PART) != 0:
         rec = ws[16][fz_slot]
@@ -430,7 +440,7 @@ def _run(model, kind, pt, pose, prof, fn_est, force_mode, load, gap0, xi, eta, p
         dx = dxy[0]
         dy = dxy[1]
     else:
-        nres = resn[0] if model == KP else resn[1]
+        nres = resn[0] if model == KP else n_exact
         dx = 2.0 * hl / nres
         dy = width / nres
     nx = int(math.ceil(2.0 * hl / dx)) + 1
@@ -549,14 +559,14 @@ def solve_point(pt, pose, prof, kind, model, force_mode, load, xi, eta, phi, mu,
     res = ws[11][20:34]
     st = _run(m1, kind1, pt, pose, prof, fn_est, force_mode, load, gap0, xi, eta, phi, mu,
               e_star, G, nu, tab_g, tab_v, tang, hz, box, dxy, resn, ws, grids, res, fz_slot,
-              FZ_G1)
+              FZ_G1, model == 0)
     _first_result(res, m1, out)
     blended = False
     if m2 > 0 and st == OK:
         res2 = ws[11][34:48]
         st2 = _run(m2, kind2, pt, pose, prof, fn_est, force_mode, load, gap0, xi, eta, phi, mu,
                    e_star, G, nu, tab_g, tab_v, tang, hz, box, dxy, resn, ws, grids2, res2,
-                   fz_slot, FZ_G2)
+                   fz_slot, FZ_G2, model == 0)
         if st2 == OK:
             # weight of the dominant model
             wd = sel[2] if m1 > m2 else 1.0 - sel[2]

@@ -10,8 +10,8 @@ from ..errors import WrdynError, check_choice
 from ..geometry import kernels as gkern
 from . import point_kernels as pk
 from . import wheel_kernels as wk
-from .point import (AUTO_RESOLUTION, GRID_MAX, MODEL_NAMES, STEEL, _cached_workspace,
-                    auto_settings, check_gap_kind, check_model, grid_spacing, mat_array,
+from .point import (GRID_MAX, MODEL_NAMES, STEEL, _cached_workspace, auto_settings,
+                    check_gap_kind, check_model, grid_spacing, kernel_resolution, mat_array,
                     solve_contact)
 
 
@@ -182,7 +182,7 @@ def solve_contacts(wheelset, dy, yaw=0.0, vertical_load=83.3e3, models=("auto",)
     wb = wheelset
     prof = (wb._wbp, wb._wc, wb._rbp, wb._rc, float(wb.nominal_radius), float(wb._eta0))
     wk.batch(dys, yaws, vel, loads, codes, kind, mu, mat_array(material), thr, dxy,
-             np.array(AUTO_RESOLUTION, dtype=np.int64), prof, float(wb.max_gap),
+             kernel_resolution(), prof, float(wb.max_gap),
              float(wb.flange_tip_y), g, v, work,
              pts, creep, fn, ws, grids, grids2, geo, pout, wout)
     out = {"roll": geo[:, wk.GEO_ROLL].copy(), "force": wout[..., 0:3].copy(),
