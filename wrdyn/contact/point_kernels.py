@@ -234,12 +234,14 @@ def _warm_store(ws, nx, ny, dx, dy, P, PX, PY):
 @kernel
 def _run_grid(model, kind, pt, pose, prof, force_mode, load, xi, eta, phi, mu, e_star, G, nu,
               tab_g, tab_v, tang, nx, ny, dx, dy, y_off, eps, ws, grids, res, aux=False,
-              off=0, order=1):
+              off=0, order=1, prestart=False):
     """KP (model 2; eps its patch parameter, <= 0 Hertz-consistent) or exact (model 3) on a
     gap grid of the given kind; res as _run_fastsim. The exact solver's warm start: loaded
     unless recording (module doc, "Frozen grids"), stored unless frozen. aux: an auxiliary
     exact solve (the fitting pre-pass, Richardson's coarse member): cold, not stored, its
-    grids from column off of the grid rows. order: the exact solver's slip difference."""
+    grids from column off of the grid rows. order: the exact solver's slip difference;
+    prestart: P holds a starting pressure (tractions zero) for when no stored solution
+    fits (:func:`_prestart`)."""
     dy_s, yaw_s, roll_s, zc = pose[0], pose[1], pose[2], pose[3]
     wbp, wc, rbp, rc, r0, eta0 = prof
     m = nx * ny
@@ -274,6 +276,8 @@ def _run_grid(model, kind, pt, pose, prof, force_mode, load, xi, eta, phi, mu, e
             pass
         elif fzm == FZ_OFF or (fzm == FZ_FROZEN and (int(ws[15][4]) & FZ_WARM_PART) != 0):
             warm = _warm_load(ws, nx, ny, dx, dy, P, PX, PY)
+        if prestart and not warm:
+            warm = True             # the pressure in P, no tractions: exact_solve's note
         st = exact_solve(gap, dx, dy, G, nu, force_mode, fn if force_mode else pen, xi, eta,
                          phi, mu, EXACT_TOL[0], EXACT_TOL[1], 500, 500, warm, SPIN_SHIFT, ws[8], P,
                          PX, PY, SX, SY, ST, o, order)
@@ -323,7 +327,8 @@ def _fit_box(kind, pt, pose, prof, force_mode, load, mu, e_star, G, nu, tab_g, t
     problem alone on the estimated box at FIT_CELLS cells per side, its contact set's extent
     plus one of its cells on each side (the edge of the discrete set is within a cell of the
     true one). Returns (ok, y_l, y_r, half-length); not ok (the estimated box then stays):
-    no contact, not converged, or the set touches the box's edge."""
+    no contact, not converged, or the set touches the box's edge. The pre-pass's pressure
+    stays at the end of the grid rows (:func:`_prestart`)."""
     yl, yr, hl = box[0], box[1], box[2]
     width = yr - yl
     y_off = 0.5 * (yl + yr)
@@ -332,11 +337,13 @@ def _fit_box(kind, pt, pose, prof, force_mode, load, mu, e_star, G, nu, tab_g, t
     dy = width / n
     nx = n + 1
     ny = n + 1
+    off = grids.shape[1] - nx * ny      # the grid rows' end: kept for the main solve's start
     st = _run_grid(EXACT, kind, pt, pose, prof, force_mode, load, 0.0, 0.0, 0.0, mu, e_star,
-                   G, nu, tab_g, tab_v, tang, nx, ny, dx, dy, y_off, -1.0, ws, grids, res, True)
+                   G, nu, tab_g, tab_v, tang, nx, ny, dx, dy, y_off, -1.0, ws, grids, res, True,
+                   off)
     if st != OK or res[7] != 0.0:
         return False, yl, yr, hl
-    P = grids[2][:nx * ny].reshape((nx, ny))
+    P = grids[2][off:off + nx * ny].reshape((nx, ny))
     imin, imax, jmin, jmax = nx, -1, ny, -1
     for i in range(nx):
         for j in range(ny):
@@ -352,6 +359,39 @@ def _fit_box(kind, pt, pose, prof, force_mode, load, mu, e_star, G, nu, tab_g, t
     yl_f = y_off + (jmin - c) * dy - dy
     yr_f = y_off + (jmax - c) * dy + dy
     return True, yl_f, yr_f, hl_f
+
+
+@kernel
+def _prestart(box, grids, nx, ny, dx, dy, y_off):
+    """The main grid's starting pressure (P of the grid rows, tractions zero) interpolated
+    (bilinear) from the fitting pre-pass on the estimated box (:func:`_fit_box`); False when
+    the main grid would overlap the pre-pass's rows."""
+    n = FIT_CELLS
+    nxc = n + 1
+    nyc = n + 1
+    off = grids.shape[1] - nxc * nyc
+    if nx * ny > off:
+        return False
+    dxc = 2.0 * box[2] / n
+    dyc = (box[1] - box[0]) / n
+    yc0 = 0.5 * (box[0] + box[1])
+    Pc = grids[2][off:off + nxc * nyc].reshape((nxc, nyc))
+    P = grids[2][:nx * ny].reshape((nx, ny))
+    TX = grids[3][:nx * ny].reshape((nx, ny))
+    TY = grids[4][:nx * ny].reshape((nx, ny))
+    for i in range(nx):
+        fi = (i - (nx - 1) * 0.5) * dx / dxc + (nxc - 1) * 0.5
+        i0 = min(max(int(math.floor(fi)), 0), nxc - 2)
+        wi = min(max(fi - i0, 0.0), 1.0)
+        for j in range(ny):
+            fj = ((j - (ny - 1) * 0.5) * dy + y_off - yc0) / dyc + (nyc - 1) * 0.5
+            j0 = min(max(int(math.floor(fj)), 0), nyc - 2)
+            wj = min(max(fj - j0, 0.0), 1.0)
+            P[i, j] = ((1.0 - wi) * ((1.0 - wj) * Pc[i0, j0] + wj * Pc[i0, j0 + 1])
+                       + wi * ((1.0 - wj) * Pc[i0 + 1, j0] + wj * Pc[i0 + 1, j0 + 1]))
+            TX[i, j] = 0.0
+            TY[i, j] = 0.0
+    return True
 
 
 @kernel
@@ -429,10 +469,11 @@ def _run(model, kind, pt, pose, prof, fn_est, force_mode, load, gap0, xi, eta, p
                         nu, tab_g, tab_v, tang, nx, ny, dx, dy, y_off, ws, grids, res)
         return st
     yl, yr, hl = box[0], box[1], box[2]
+    fitted = False
     if model == EXACT and (scheme & SCHEME_FITTED) != 0:
-        ok, yl_f, yr_f, hl_f = _fit_box(kind, pt, pose, prof, force_mode, load, mu, e_star, G,
-                                        nu, tab_g, tab_v, tang, box, ws, grids, res)
-        if ok:
+        fitted, yl_f, yr_f, hl_f = _fit_box(kind, pt, pose, prof, force_mode, load, mu, e_star,
+                                            G, nu, tab_g, tab_v, tang, box, ws, grids, res)
+        if fitted:
             yl, yr, hl = yl_f, yr_f, hl_f
     width = yr - yl
     y_off = 0.5 * (yl + yr)
@@ -449,9 +490,10 @@ def _run(model, kind, pt, pose, prof, fn_est, force_mode, load, gap0, xi, eta, p
     for grow in range(MAX_GROW + 1):
         if nx > nmax_x or ny > nmax_y or nx * ny > ws[1].shape[0]:
             return GRID_TOO_LARGE
+        pre = grow == 0 and fitted and _prestart(box, grids, nx, ny, dx, dy, y_off)
         st = _run_grid(model, kind, pt, pose, prof, force_mode, load, xi, eta, phi, mu, e_star,
                        G, nu, tab_g, tab_v, tang, nx, ny, dx, dy, y_off, -1.0, ws, grids, res,
-                       False, 0, order)
+                       False, 0, order, pre)
         res[10] = grow
         res[11] = dx
         res[12] = dy

@@ -124,7 +124,7 @@ def exact_solve(gap, dx, dy, G, nu, force_mode, target, xi, eta, phi, mu, normal
     force_mode: target is the normal force [N], else the penetration [m]; dense_max: largest
     contact-element count for the dense steady-rolling operator (0: always FFT); warm: p and
     qx, qy hold a previous solution on this grid to start the normal and tangential problems
-    from;
+    from (tractions all zero: a pressure only; the tangential problem then starts cold);
     spin_shift: see :data:`steady_rolling.SPIN_SHIFT`; order: the slip's upstream difference,
     1 (CONTACT's) or 2 (second order, :mod:`steady_rolling`; the spin shift is then 0).
     Writes the grids and out (see the module doc); returns the status of the worse of the two
@@ -179,6 +179,12 @@ def exact_solve(gap, dx, dy, G, nu, force_mode, target, xi, eta, phi, mu, normal
                        warm)
     out[EX_PEN] = ninfo[0]
     out[EX_NIT] = ninfo[1]
+    if warm:                    # a start without tractions is a pressure start only
+        warm = False
+        for i in range(nx):
+            for j in range(ny):
+                if qx[i, j] != 0.0 or qy[i, j] != 0.0:
+                    warm = True
     for i in range(nx):
         for j in range(ny):
             if not warm:
