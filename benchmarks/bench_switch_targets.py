@@ -14,7 +14,8 @@ kernel (wrdyn.contact.point_kernels.solve_point) per point, summed per wheel, me
 repeats after a warm-up (what the integrator and the FMU pay; no Python overhead); the
 exact solver's influence setup is rebuilt before each timed call (in time steps and sweeps
 the grid's spacing changes every call). Also printed: the tiers alone, the exact tier auto
-uses now ("exact-fitted-2nd-16") and the switch before the earlier recalibration.
+uses now ("exact-fitted-2nd-16"), the switch with its exact tier before issue 23 (CONTACT's
+discretisation on the 28-cell box) and the switch before the earlier recalibration.
 
     python benchmarks/bench_switch_targets.py [--quick]
 """
@@ -36,6 +37,8 @@ from wrdyn.material import Material
 OLD_SWITCH = (0.06505882599941215, 0.009758823899911822, 0.07807059119929458, 0.011710588679894185)
 STRATEGIES = {   # name: (model code, gap kind, thr builder, resn)
     "auto": lambda: (0, 2, cp.switch_settings(None, None, None, 0), cp.resolution(0)),
+    "auto-exact-28 (before 23)": lambda: (0, 2, cp.switch_settings(None, None, None, 0),
+                                          np.array((24, 28, 20, 0), dtype=np.int64)),
     "auto-before (FASTSIM tiers)": lambda: (0, 2, cp.switch_settings(OLD_SWITCH, "fastsim", None, 0),
                                             cp.resolution(3)),
     "hertz-fastrip": lambda: (1, 0, cp.switch_settings(None, "fastrip", None, 1), cp.resolution(1)),
