@@ -1,9 +1,9 @@
 """Calibrate the nonellipticity switch on the benchmark's wheel-rail banks; writes
 models/switch/thresholds.json and models/switch/calibration.csv.
 
-The tiers: Hertz + FaStrip, KP (nonelliptic gap, 24 cells) + FaStrip per strip, the exact
-solver (28 cells, the coarse grids 16 and 20 failed the accuracy rule on the bank:
-wrdyn bench switch --strategies exact-16,exact-20). Cases, reference and rule:
+The tiers: Hertz + the strip theory, KP (nonelliptic gap, 24 cells) + the strip theory per
+strip, the exact solver as auto runs it (issue 23: the second order on the fitted 16-cell grid;
+CONTACT's discretisation needed 28 cells, its 16 and 20 failed the accuracy rule on the bank). Cases, reference and rule:
 wrdyn.bench.calibration. The cases run on the benchmark engine (a Dask LocalCluster, or
 --scheduler, --workers 0) and are kept in benchmarks/out/calibration/store.sqlite (--resume).
 
@@ -55,6 +55,9 @@ def main():
     rec = {"thresholds": {"t1": t1, "w1": w1, "t2": t2, "w2": w2},
            "tangential": dict(cal.TANGENTIAL), "resolution": dict(cal.RESOLUTION),
            "source": "benchmarks/calibrate_switch.py",
+           "exact_tier": "the second order on a grid fitted to the contact set, 16 cells per side "
+                         "(issue 23; benchmarks/exact_grids.py measures it against the "
+                         "grid-converged reference on the targets' distributions)",
            "method": cal.__doc__.strip(),
            "cases": len(table), "chosen": {t: int((tier == t).sum()) for t in ("hertz", "kp", "exact")},
            "within_2pct_of_mu_N": float(np.mean(err < cal.TOL)),

@@ -3,8 +3,10 @@
 Data: the bank's point cases of the calibration scenarios (S1002/UIC60 and S1002CN/CN60,
 dy -8..+10 mm, yaw -25..+25 mrad, kinematic creepages at 30 m/s and 0.2 of them, 80 kN,
 mu 0.3; wrdyn.bench.scenarios), each solved by the candidate tiers (TIERS) and by the
-reference (the exact solver refined 1.75 times). The tangent and curve distributions are kept
-out of the calibration: they are where the targets are measured.
+reference (the grid-converged exact solution, wrdyn.contact.convergence; before issue 23 the
+exact solver refined 1.75 times). The tangent and curve distributions are kept out of the
+calibration: they are where the targets are measured. The exact tier is auto's: the second
+order on the fitted 16-cell grid (chosen with benchmarks/exact_grids.py).
 
 Rule (the accuracy rule: within TOL = 2 % of mu N of the exact solver): t1 is 0.9 times the
 largest measure below which the Hertz tier is within TOL on at least SHARE of the cases;
@@ -21,7 +23,8 @@ TOL = 2.0           # % of mu N
 SHARE = 0.97        # of the cases a tier must be within TOL on
 MIN_BAND = 10
 SCENARIOS = ("s1002-uic60", "s1002cn-cn60")
-TIERS = {"hertz": "hertz-carter-strips-table", "kp": "kp-carter-strips-table-24", "exact": "exact"}
+TIERS = {"hertz": "hertz-carter-strips-table", "kp": "kp-carter-strips-table-24",
+         "exact": "exact-fitted-2nd-16"}
 TANGENTIAL = {"hertz": "carter-strips-table", "kp": "carter-strips-table"}
 RESOLUTION = {"kp": 24, "exact": 16, "exact_grid": "fitted",   # the exact tier: issue 23,
               "exact_discretisation": "second-order"}          # benchmarks/exact_grids.py

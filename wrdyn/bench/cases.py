@@ -105,8 +105,15 @@ def refined_exact(point, **kw):
 
 
 def _reference_point(case, p, f, cr, mat):
+    """The point's reference: the grid-converged exact solution (wrdyn.contact.convergence,
+    Richardson over two fine grids; issue 23), as a ContactResult of its fine grid with the
+    extrapolated forces."""
+    from dataclasses import replace
+
+    from ..contact.convergence import converged_exact
     t0 = time.perf_counter()
-    _, ref = refined_exact(p, normal_force=f, creepage=cr, mu=case["mu"], material=mat)
+    r = converged_exact(p, f, cr, case["mu"], mat)
+    ref = replace(r.fine, Fx=r.Fx, Fy=r.Fy, Mz=r.Mz)
     return ref, time.perf_counter() - t0
 
 

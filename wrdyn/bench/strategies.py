@@ -58,6 +58,8 @@ class Strategy:
     cells: int = 24
     tangential: str = None
     grid_cells: int = None
+    exact_grid: str = None              # the exact solver's scheme (solve_contact's arguments)
+    exact_discretisation: str = None
 
     def __post_init__(self):
         if not isinstance(self.name, str) or not self.name or "/" in self.name:
@@ -98,7 +100,7 @@ class Strategy:
         thresholds or tangential models the calibrated ones (models/switch/thresholds.json)
         are part of the definition: a recalibration is a new strategy too."""
         d = asdict(self)
-        for k in ("tangential", "grid_cells"):
+        for k in ("tangential", "grid_cells", "exact_grid", "exact_discretisation"):
             if d[k] is None:
                 del d[k]            # the digests of the strategies from before these fields
         if self.model == "auto" and (self.thresholds is None or self.tangential is None):
@@ -116,7 +118,8 @@ class Strategy:
         return solve_contact(point, normal_force=normal_force, creepage=creepage, mu=mu,
                              material=material, model=self.model, gap=self.gap, dx=dx, dy=dx,
                              thresholds=self.thresholds, tangential=self.tangential_arg,
-                             cells=self.grid_cells)
+                             cells=self.grid_cells, exact_grid=self.exact_grid,
+                             exact_discretisation=self.exact_discretisation)
 
 
 BUILTIN = {s.name: s for s in (
@@ -129,7 +132,10 @@ BUILTIN = {s.name: s for s in (
     Strategy("kp-fastrip-24", "kp", gap="nonelliptic", tangential="fastrip", grid_cells=24),
     Strategy("kp-carter-strips-table-24", "kp", gap="nonelliptic",
              tangential="carter-strips-table", grid_cells=24),
-    *(Strategy(f"exact-{n}", "exact", grid_cells=n) for n in (16, 20)))}
+    *(Strategy(f"exact-{n}", "exact", grid_cells=n) for n in (16, 20)),
+    # auto's exact tier (issue 23): the second order on the fitted 16-cell grid
+    Strategy("exact-fitted-2nd-16", "exact", grid_cells=16, exact_grid="fitted",
+             exact_discretisation="second-order"))}
 
 
 def user_auto(values, name="auto-user"):
