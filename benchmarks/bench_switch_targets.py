@@ -53,34 +53,43 @@ STRATEGIES = {   # name: (model code, gap kind, thr builder, resn)
 }
 
 
-def kernel_time(p, f, cr, mu, mat, code, kind, thr, resn, repeat_s):
-    """(track force (x, y) [N], median kernel time [s]) of one point."""
+def kernel_time(p, f, cr, mu, mat, code, kind, thr, resn, repeat_s, dx=None, cold_setup=True,
+                max_repeats=200):
+    """(track force (x, y) [N], median kernel time [s]) of one point; dx: the grid models'
+    spacing dx = dy [m] (None: by resn); cold_setup: the exact solver's influence setup
+    rebuilt before each timed call (module doc)."""
     ws, g, v, grids, grids2 = cp._cached_workspace(cp.GRID_MAX, cp.GRID_MAX)
     cg = p._geometry
     pose = np.array(cg._side_pose(p.side) + (cg.zc,))
     w = cg.wheelset
     prof = (w._wbp, w._wc, w._rbp, w._rc, float(w.nominal_radius), float(w._eta0))
     out = np.zeros(pk.PO_SIZE)
+    dxy = np.array([dx or 0.0, dx or 0.0])
     args = (p._record, pose, prof, kind, code, True, f, *cr, mu, cp.mat_array(mat), thr,
-            np.zeros(2), resn, g, v, ws, grids, grids2, out)
+            dxy, resn, g, v, ws, grids, grids2, out)
     st = pk.solve_point(*args)
     times = []
     t_end = time.perf_counter() + repeat_s
     while True:
-        ws[8][0][:] = -1.0          # the exact solver's influence setup: rebuilt (module doc)
+        if cold_setup:
+            ws[8][0][:] = -1.0
         t0 = time.perf_counter()
         pk.solve_point(*args)
         times.append(time.perf_counter() - t0)
-        if time.perf_counter() > t_end or len(times) >= 200:
+        if time.perf_counter() > t_end or len(times) >= max_repeats:
             break
     res = cp.result(p, out, grids, st)
     return res.track_force[:2].copy(), statistics.median(times)
 
 
-def wheels(dist, pair, quick):
+def wheels(dist, pair, dy_every=1, yaw_pick=None):
+    """(dy [mm], yaw [mrad], [(point, normal force [N])], material) of the distribution's
+    right wheels with a point of at least 1 N: every dy_every-th dy, the yaws at the indices
+    yaw_pick (None: all)."""
     dys, yaws = DISTRIBUTIONS[dist]
-    if quick:
-        dys, yaws = dys[::4], yaws[[0, -1]]
+    dys = dys[::dy_every]
+    if yaw_pick is not None:
+        yaws = yaws[list(yaw_pick)]
     s = PAIRS[pair]
     ws = wheelset(s["wheel"], s["rail"], s["gauge"], s["back_to_back"], s["nominal_radius"],
                   s["rail_inclination"])
@@ -101,7 +110,7 @@ def run(quick=False):
     rows = []
     sets = [(d, p) for d in ("tangent", "curve") for p in ("s1002-uic60", "s1002cn-cn60")]
     for dist, pair in sets:
-        ws_list = list(wheels(dist, pair, quick))
+        ws_list = list(wheels(dist, pair, 4, (0, -1)) if quick else wheels(dist, pair))
         err = {k: [] for k in STRATEGIES}
         cost = {k: [] for k in STRATEGIES}
         built = {k: b() for k, b in STRATEGIES.items()}

@@ -18,20 +18,15 @@ References are cached in benchmarks/out/refs/ (about 1 s per point to make).
 """
 import argparse
 import pickle
-import statistics
-import time
 from pathlib import Path
 
 import numpy as np
 from tqdm import tqdm
 
 import wrdyn.contact.point as cp
-from wrdyn.bench.cases import wheelset
-from wrdyn.bench.scenarios import DISTRIBUTIONS, PAIRS, POINT
-from wrdyn.contact import point_kernels as pk
+from bench_switch_targets import kernel_time, wheels
+from wrdyn.bench.scenarios import POINT
 from wrdyn.contact.convergence import converged_exact
-from wrdyn.contact.wheel import normal_forces
-from wrdyn.material import Material
 
 OUT = Path(__file__).with_name("out") / "refs"
 SCHEMES = [   # (grid, discretisation, cells per side, dx = dy [m] instead)
@@ -54,66 +49,25 @@ def reference(key, p, f, mat):
     return tf
 
 
-def wheels(dist, pair, quick):
-    dys, yaws = DISTRIBUTIONS[dist]
-    if quick:
-        dys, yaws = dys[::2], yaws[[0, 2, -1]]
-    s = PAIRS[pair]
-    ws = wheelset(s["wheel"], s["rail"], s["gauge"], s["back_to_back"], s["nominal_radius"],
-                  s["rail_inclination"])
-    mat = Material(E=POINT["E"], nu=POINT["nu"])
-    for dy in dys:
-        for yaw in yaws:
-            cg = ws.contact_geometry(float(dy) * 1e-3, float(yaw) * 1e-3)
-            cg.creepages(vx=POINT["vx"])
-            fn = normal_forces(cg.right, POINT["load"], mat) if cg.right else []
-            pts = [(p, float(f)) for p, f in zip(cg.right, fn) if f >= 1.0]
-            if pts:
-                yield f"{pair}-{dist}-{dy:+.1f}-{yaw:+.1f}", pts, mat
-
-
-def solve_timed(p, f, mat, grid, disc, cells, dx, repeat_s, cold_setup):
-    """(track force (x, y) [N], median kernel time [s], status) of one point."""
-    ws, g, v, grids, grids2 = cp._cached_workspace(cp.GRID_MAX, cp.GRID_MAX)
-    cg = p._geometry
-    pose = np.array(cg._side_pose(p.side) + (cg.zc,))
-    w = cg.wheelset
-    prof = (w._wbp, w._wc, w._rbp, w._rc, float(w.nominal_radius), float(w._eta0))
-    out = np.zeros(pk.PO_SIZE)
-    thr = cp.switch_settings(None, None, None, 3)
-    resn = cp.resolution(3, cells, grid, disc)
-    dxy = np.array([dx or 0.0, dx or 0.0])
-    args = (p._record, pose, prof, 2, 3, True, f, *p.creepage, POINT["mu"], cp.mat_array(mat),
-            thr, dxy, resn, g, v, ws, grids, grids2, out)
-    st = pk.solve_point(*args)
-    times = []
-    t_end = time.perf_counter() + repeat_s
-    while True:
-        if cold_setup:
-            ws[8][0][:] = -1.0
-        t0 = time.perf_counter()
-        pk.solve_point(*args)
-        times.append(time.perf_counter() - t0)
-        if time.perf_counter() > t_end or len(times) >= 50:
-            break
-    res = cp.result(p, out, grids, st)
-    return res.track_force[:2].copy(), statistics.median(times), st
-
-
 def run(pairs, dists, quick, repeat_s=0.02, cold_setup=True):
     rows = []
     for pair in pairs:
         for dist in dists:
-            wl = list(wheels(dist, pair, quick))
+            wl = list(wheels(dist, pair, 2, (0, 2, -1)) if quick else wheels(dist, pair))
             err = {s: [] for s in SCHEMES}
             cost = {s: [] for s in SCHEMES}
-            for key, pts, mat in tqdm(wl, desc=f"{dist} {pair}", leave=False):
+            thr = cp.switch_settings(None, None, None, 3)
+            for dy, yaw, pts, mat in tqdm(wl, desc=f"{dist} {pair}", leave=False):
+                key = f"{pair}-{dist}-{dy:+.1f}-{yaw:+.1f}"
                 ref = sum(reference(f"{key}-{i}", p, f, mat) for i, (p, f) in enumerate(pts))
-                for sc in SCHEMES:
+                for grid, disc, cells, dx in SCHEMES:
+                    sc = (grid, disc, cells, dx)
+                    resn = cp.resolution(3, cells, grid, disc)
                     F = np.zeros(2)
                     t = 0.0
                     for p, f in pts:
-                        fk, tk, _ = solve_timed(p, f, mat, *sc, repeat_s, cold_setup)
+                        fk, tk = kernel_time(p, f, p.creepage, POINT["mu"], mat, 3, 2, thr, resn,
+                                             repeat_s, dx, cold_setup, 50)
                         F += fk
                         t += tk
                     err[sc].append(100 * np.hypot(*(F - ref)) / (POINT["mu"] * POINT["load"]))

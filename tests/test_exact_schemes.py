@@ -9,19 +9,8 @@ import numpy as np
 import pytest
 
 import wrdyn
-from wrdyn.contact import hertz, kalker_coefficients, solve_patch
-
-MAT = wrdyn.Material(E=206e9, nu=0.28)
-N, MU = 83.3e3, 0.5
-
-
-def hertz_grid(A, B, n, margin=1.1):
-    h = hertz(A, B, N, MAT)
-    dx, dy = 2 * h.a * margin / n, 2 * h.b * margin / n
-    x = (np.arange(n) - (n - 1) / 2) * dx
-    y = (np.arange(n) - (n - 1) / 2) * dy
-    X, Y = np.meshgrid(x, y, indexing="ij")
-    return A * X ** 2 + B * Y ** 2, dx, dy, h
+from test_exact import MAT, MU, N, hertz_grid
+from wrdyn.contact import kalker_coefficients, solve_patch
 
 
 def test_influence_kernels_equal_the_rectangle_integrals():
@@ -48,7 +37,7 @@ def test_second_order_slip_is_nearer_kalkers_linear_theory():
     """Circle, 64 x 64 elements, full stick (creepage 1e-7, spin 1e-5 1/m): C11, C22, C23 of
     the second-order difference within 0.6 / 0.6 / 1 % of Kalker's table (measured -0.23,
     -0.08, -0.56 %), CONTACT's first-order one 1.0-1.2 % high (measured +1.02, +1.23, +1.06)."""
-    gap, dx, dy, h = hertz_grid(1.0, 1.0, 64)
+    gap, dx, dy, h = hertz_grid(1.0, 1.0, 64, margin=1.1)
     want = kalker_coefficients(h.a / h.b, MAT.nu)
     G, c = MAT.G, math.sqrt(h.a * h.b)
     err = {}
@@ -66,7 +55,7 @@ def test_second_order_slip_is_nearer_kalkers_linear_theory():
 
 def test_second_order_full_slip_and_mirror():
     """Full slip gives |F| = mu N; eta -> -eta mirrors Fy (no spin), with the second order."""
-    gap, dx, dy, h = hertz_grid(1.163, 0.659, 20)
+    gap, dx, dy, h = hertz_grid(1.163, 0.659, 20, margin=1.1)
     kw = dict(normal_force=N, mu=MU, model="exact", discretisation="second-order")
     r = solve_patch(gap, dx, dy, MAT, creepage=(0.05, -0.02, 0.0), **kw)
     assert r.status == "ok" and not r.stick.any()
@@ -128,6 +117,6 @@ def test_bad_scheme_names_are_refused(uic_wheelset):
         wrdyn.solve_contact(p, normal_force=80e3, model="exact", exact_grid="tight")
     with pytest.raises(wrdyn.WrdynError, match="exact_discretisation"):
         wrdyn.solve_contact(p, normal_force=80e3, model="exact", exact_discretisation="third")
-    gap, dx, dy, _ = hertz_grid(1.0, 1.0, 12)
+    gap, dx, dy, _ = hertz_grid(1.0, 1.0, 12, margin=1.1)
     with pytest.raises(wrdyn.WrdynError, match="discretisation"):
         solve_patch(gap, dx, dy, MAT, normal_force=N, model="exact", discretisation="3rd")

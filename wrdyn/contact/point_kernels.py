@@ -321,6 +321,15 @@ RICH_RATIO = 1.5        # Richardson's coarse member: this many times the fine s
 
 
 @kernel
+def _prepass_grid(box, grids):
+    """The fitting pre-pass's grid on the estimated box (y_l, y_r, half-length): (nx, ny, dx,
+    dy, y offset, column of the grid rows where its grids start: their end)."""
+    n = FIT_CELLS
+    return (n + 1, n + 1, 2.0 * box[2] / n, (box[1] - box[0]) / n, 0.5 * (box[0] + box[1]),
+            grids.shape[1] - (n + 1) * (n + 1))
+
+
+@kernel
 def _fit_box(kind, pt, pose, prof, force_mode, load, mu, e_star, G, nu, tab_g, tab_v, tang,
              box, ws, grids, res):
     """The contact-fitted box (y_l, y_r, half-length) [m] of the exact grid: the normal
@@ -330,14 +339,7 @@ def _fit_box(kind, pt, pose, prof, force_mode, load, mu, e_star, G, nu, tab_g, t
     no contact, not converged, or the set touches the box's edge. The pre-pass's pressure
     stays at the end of the grid rows (:func:`_prestart`)."""
     yl, yr, hl = box[0], box[1], box[2]
-    width = yr - yl
-    y_off = 0.5 * (yl + yr)
-    n = FIT_CELLS
-    dx = 2.0 * hl / n
-    dy = width / n
-    nx = n + 1
-    ny = n + 1
-    off = grids.shape[1] - nx * ny      # the grid rows' end: kept for the main solve's start
+    nx, ny, dx, dy, y_off, off = _prepass_grid(box, grids)    # off: kept for _prestart
     st = _run_grid(EXACT, kind, pt, pose, prof, force_mode, load, 0.0, 0.0, 0.0, mu, e_star,
                    G, nu, tab_g, tab_v, tang, nx, ny, dx, dy, y_off, -1.0, ws, grids, res, True,
                    off)
@@ -366,15 +368,9 @@ def _prestart(box, grids, nx, ny, dx, dy, y_off):
     """The main grid's starting pressure (P of the grid rows, tractions zero) interpolated
     (bilinear) from the fitting pre-pass on the estimated box (:func:`_fit_box`); False when
     the main grid would overlap the pre-pass's rows."""
-    n = FIT_CELLS
-    nxc = n + 1
-    nyc = n + 1
-    off = grids.shape[1] - nxc * nyc
+    nxc, nyc, dxc, dyc, yc0, off = _prepass_grid(box, grids)
     if nx * ny > off:
         return False
-    dxc = 2.0 * box[2] / n
-    dyc = (box[1] - box[0]) / n
-    yc0 = 0.5 * (box[0] + box[1])
     Pc = grids[2][off:off + nxc * nyc].reshape((nxc, nyc))
     P = grids[2][:nx * ny].reshape((nx, ny))
     TX = grids[3][:nx * ny].reshape((nx, ny))

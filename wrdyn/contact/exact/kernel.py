@@ -160,7 +160,6 @@ def exact_solve(gap, dx, dy, G, nu, force_mode, target, xi, eta, phi, mu, normal
     buf = ws[6][:p0 * p1].reshape((p0, p1))
     col = ws[7][:p0]
     row = ws[8][:p1]
-    n = nx * ny
     if n <= DENSE_NORMAL_MAX:
         dense = ws[9][:n * n].reshape((n, n))
     else:
